@@ -1,0 +1,253 @@
+"""Case files (TOML, CONTRACT.md) to objects, refusing every bad value with its key path."""
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .errors import CaseError
+from .flow import Environment, FlightState, Mount, tilt_axis
+from .formats.geometry_files import read_geometry_file
+from .geometry import Blade, with_sections
+from .polars import AnalyticPolar, viterna_cd_max
+from .rotor import Rotor
+from .validate import Table, show
+
+HUB_TOLERANCE_R = 1e-3  # sections may sit this fraction of R inside the hub radius (r/R rounding)
+MAX_SECTIONS = 2000
+MAX_AZIMUTHS = 3600
+
+
+@dataclass(frozen=True)
+class Case:
+    """A parsed case: the air, the flight state, the rotors and the optional coaxial pairing."""
+
+    environment: Environment
+    flight: FlightState
+    rotors: tuple
+    coaxial: dict | None = None
+    source: str = "<dict>"
+
+
+def load_case(case: str | os.PathLike | dict) -> Case:
+    """A case from a TOML file path or from a dict with the case file's structure."""
+    if isinstance(case, dict):
+        return parse_case(case, base_dir=os.getcwd(), source="<dict>")
+    path = os.fspath(case)
+    if not os.path.exists(path):
+        raise CaseError("case", f"file not found (got {show(path)})")
+    if os.path.isdir(path):
+        raise CaseError("case", f"is a directory, not a case file (got {show(path)})")
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise CaseError("case", f"{path} is not valid TOML: {e}") from None
+    except OSError as e:
+        raise CaseError("case", f"cannot read {path}: {e.strerror}") from None
+    return parse_case(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)
+
+
+def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
+    top = Table(data, "")
+    env_t = top.table("environment", None)
+    environment = parse_environment(env_t) if env_t is not None else Environment()
+    flight_t = top.table("flight", None)
+    flight = parse_flight(flight_t) if flight_t is not None else FlightState()
+    rotors_raw = top.raw("rotor")
+    if not isinstance(rotors_raw, list) or not rotors_raw:
+        raise CaseError("rotor", f"must be one or more [[rotor]] tables (got {show(rotors_raw)})")
+    rotors, names = [], set()
+    for i, raw in enumerate(rotors_raw):
+        rotor = parse_rotor(raw, i, base_dir)
+        if rotor.name in names:
+            raise CaseError(f"rotor[{i}].name", f"names must be unique (got {show(rotor.name)} twice)")
+        names.add(rotor.name)
+        rotors.append(rotor)
+    coax_t = top.table("coaxial", None)
+    coaxial = None
+    if coax_t is not None:
+        coaxial = parse_coaxial(coax_t, names)
+    top.finish()
+    return Case(environment, flight, tuple(rotors), coaxial, source)
+
+
+def parse_environment(t: Table) -> Environment:
+    env = Environment(density=t.number("density_kg_m3", 1.225, gt=0.0),
+                      viscosity=t.number("kinematic_viscosity_m2_s", 1.46e-5, gt=0.0),
+                      speed_of_sound=t.number("speed_of_sound_m_s", 340.3, gt=0.0))
+    t.finish()
+    return env
+
+
+def parse_flight(t: Table) -> FlightState:
+    has_contract = t.has("velocity_m_s") or t.has("inflow_angle_deg")
+    if has_contract and t.has("vehicle_velocity_m_s"):
+        raise CaseError(t.key("vehicle_velocity_m_s"),
+                        "give either velocity_m_s with inflow_angle_deg or vehicle_velocity_m_s, not both")
+    state = FlightState(
+        velocity=t.number("velocity_m_s", 0.0, ge=0.0),
+        inflow_angle=math.radians(t.number("inflow_angle_deg", 0.0, ge=0.0, le=180.0)),
+        vehicle_velocity=t.vector("vehicle_velocity_m_s", np.zeros(3)),
+        wind=t.vector("wind_m_s", np.zeros(3)),
+        gust=t.vector("gust_m_s", np.zeros(3)),
+        body_rates=np.radians(t.vector("body_rates_deg_s", np.zeros(3))),
+    )
+    t.finish()
+    return state
+
+
+def parse_mount(t: Table) -> Mount:
+    position = t.vector("position_m", np.zeros(3))
+    if t.has("axis") and t.has("tilt_deg"):
+        raise CaseError(t.key("tilt_deg"), "give either axis or tilt_deg, not both")
+    if t.has("tilt_deg"):
+        axis = tilt_axis(math.radians(t.number("tilt_deg", ge=-180.0, le=180.0)))
+    else:
+        axis = t.vector("axis", np.array([0.0, 0.0, 1.0]))
+        if np.linalg.norm(axis) < 1e-9:
+            raise CaseError(t.key("axis"), f"must be a non-zero vector (got {show(list(axis))})")
+    t.finish()
+    return Mount(position=position, axis=axis / np.linalg.norm(axis))
+
+
+def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
+    t = Table(raw, f"rotor[{index}]")
+    name = t.string("name", f"rotor{index + 1}")
+    if not name.strip() or any(c in name for c in ".=\n\t "):
+        raise CaseError(t.key("name"), f"must be a non-empty name without spaces, dots or '=' (got {show(name)})")
+    t.path = f"rotor.{name}"
+    blades = t.integer("blades", ge=1, le=100)
+    radius = t.number("radius_m", gt=0.0)
+    hub = t.number("hub_radius_m", 0.0, ge=0.0)
+    if hub >= radius:
+        raise CaseError(t.key("hub_radius_m"), f"must be less than radius_m = {radius:g} (got {hub:g})")
+    rpm = t.number("rpm", gt=0.0, le=1e6)
+    rotation = t.string("rotation", "ccw", choices=("ccw", "cw"))
+    collective = math.radians(t.number("collective_deg", 0.0, ge=-90.0, le=90.0))
+    azimuths = t.integer("azimuths", None, ge=1, le=MAX_AZIMUTHS)
+    blade = parse_geometry(t, blades, radius, hub, base_dir)
+    polar = parse_airfoil(t, blade)
+    mount_t = t.table("mount", None)
+    mount = parse_mount(mount_t) if mount_t is not None else Mount()
+    tip_loss = t.boolean("tip_loss", True)
+    hub_loss = t.boolean("hub_loss", True)
+    t.finish()
+    return Rotor(name=name, blade=blade, polar=polar, rpm=rpm, rotation=rotation, collective=collective,
+                 azimuths=azimuths, mount=mount, tip_loss=tip_loss, hub_loss=hub_loss)
+
+
+def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: str) -> Blade:
+    if t.has("sections") == t.has("geometry_file"):
+        raise CaseError(t.key("sections"), "give exactly one of sections or geometry_file")
+    if t.has("sections"):
+        s = t.table("sections")
+        if s.has("r_R") and s.has("radius_m"):
+            raise CaseError(s.key("radius_m"), "give either r_R with chord_R or radius_m with chord_m, not both")
+        if s.has("radius_m"):
+            key_r, key_c, scale = "radius_m", "chord_m", 1.0
+        else:
+            key_r, key_c, scale = "r_R", "chord_R", radius
+        r = s.array(key_r, min_length=2)
+        chord = s.array(key_c, min_length=2)
+        twist = s.array("twist_deg", min_length=2)
+        s.finish()
+        r_key, c_key = s.key(key_r), s.key(key_c)
+        for k, a in ((c_key, chord), (s.key("twist_deg"), twist)):
+            if a.size != r.size:
+                raise CaseError(k, f"must have as many values as {key_r} ({r.size}) (got {a.size})")
+        r, chord = r * scale, chord * scale
+    else:
+        path = t.string("geometry_file")
+        full = path if os.path.isabs(path) else os.path.join(base_dir, path)
+        g = read_geometry_file(full, t.key("geometry_file"))
+        scale = radius if g.units == "r_R" else 1.0
+        r, chord, twist = g.r * scale, g.chord * scale, g.twist_deg
+        r_key = c_key = t.key("geometry_file")
+    check_sections(r, chord, twist, radius, hub, r_key, c_key)
+    blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist))
+    n = t.integer("n_sections", None, ge=2, le=MAX_SECTIONS)
+    if n is not None:
+        spacing = t.string("spacing", "uniform", choices=("uniform", "cosine"))
+        x = np.linspace(0.0, 1.0, n) if spacing == "uniform" else 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, n)))
+        new_r = r[0] + (r[-1] - r[0]) * x
+        c, tw = blade.interpolate(new_r)
+        blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=new_r, chord=c, twist=tw)
+    for key, double in (("insert_sections_r_R", False), ("double_sections_r_R", True)):
+        if t.has(key):
+            x = t.array(key)
+            for i, v in enumerate(x):
+                if not (blade.r[0] < v * radius < blade.r[-1]):
+                    raise CaseError(f"{t.key(key)}[{i}]", f"must lie inside the blade, between "
+                                    f"{blade.r[0] / radius:g} and {blade.r[-1] / radius:g} (got {v:g})")
+            blade = with_sections(blade, x * radius, double=double)
+    return blade
+
+
+def check_sections(r, chord, twist, radius, hub, r_key, c_key):
+    """Radii strictly increasing inside (hub, tip]; chords positive."""
+    if r.size > MAX_SECTIONS:
+        raise CaseError(r_key, f"at most {MAX_SECTIONS} sections (got {r.size})")
+    d = np.diff(r)
+    if np.any(d <= 0.0):
+        i = int(np.argmax(d <= 0.0)) + 1
+        what = "repeated" if d[i - 1] == 0.0 else "unsorted"
+        raise CaseError(r_key, f"radii must increase, {what} at section {i} "
+                               f"(got {r[i] / radius:g} R after {r[i - 1] / radius:g} R)")
+    if r[0] < hub - HUB_TOLERANCE_R * radius:
+        raise CaseError(r_key, f"radii must lie outside the hub radius {hub / radius:g} R (got {r[0] / radius:g} R)")
+    if r[-1] > radius * (1.0 + 1e-9):
+        raise CaseError(r_key, f"radii must not exceed the tip radius 1 R (got {r[-1] / radius:g} R)")
+    if r[0] <= 0.0:
+        raise CaseError(r_key, f"radii must be positive (got {r[0] / radius:g} R)")
+    if np.any(chord <= 0.0):
+        i = int(np.argmax(chord <= 0.0))
+        raise CaseError(c_key, f"chords must be positive, section {i} (got {chord[i] / (radius if 'R' in c_key else 1):g})")
+    if np.any(np.abs(twist) > 90.0):
+        i = int(np.argmax(np.abs(twist) > 90.0))
+        raise CaseError(r_key.rsplit(".", 1)[0] + ".twist_deg", f"twist must lie within +-90 deg, section {i} (got {twist[i]:g})")
+
+
+def parse_airfoil(t: Table, blade: Blade):
+    v = t.raw("airfoil")
+    key = t.key("airfoil")
+    if isinstance(v, dict):
+        a = Table(v, key)
+        polar = AnalyticPolar(
+            cl_alpha=a.number("cl_alpha_per_rad", gt=0.0),
+            alpha0=math.radians(a.number("alpha0_deg", 0.0, ge=-45.0, le=45.0)),
+            cl_max=a.number("cl_max"),
+            cl_min=a.number("cl_min"),
+            cd0=a.number("cd0", ge=0.0),
+            cd1=a.number("cd1_per_rad", 0.0),
+            cd2=a.number("cd2_per_rad2", 0.0),
+            cd_max=a.number("cd_max_post_stall", viterna_cd_max(blade.aspect_ratio()), gt=0.0, le=3.0),
+        )
+        a.finish()
+        lo, hi = polar.stall_angles
+        if not polar.cl_min < polar.cl_max:
+            raise CaseError(a.key("cl_min"), f"must be less than cl_max = {polar.cl_max:g} (got {polar.cl_min:g})")
+        if not hi > 0.0 or hi >= math.radians(60.0):
+            raise CaseError(a.key("cl_max"), f"the stall angle alpha0 + cl_max / cl_alpha must lie between 0 "
+                            f"and 60 deg (got {math.degrees(hi):.3g} deg)")
+        if not lo < 0.0 or lo <= math.radians(-60.0):
+            raise CaseError(a.key("cl_min"), f"the negative stall angle alpha0 + cl_min / cl_alpha must lie "
+                            f"between -60 and 0 deg (got {math.degrees(lo):.3g} deg)")
+        x = np.linspace(lo, hi, 201)
+        cd = polar.attached_cd(x)
+        if np.any(cd <= 0.0):
+            i = int(np.argmin(cd))
+            raise CaseError(a.key("cd0"), f"cd = cd0 + cd1 alpha + cd2 alpha^2 must stay positive between the "
+                            f"stall angles (got {cd[i]:.3g} at {math.degrees(x[i]):.3g} deg)")
+        return polar
+    if isinstance(v, str):
+        raise CaseError(key, f"airfoil files are not supported yet: give the analytic polar table (got {show(v)})")
+    raise CaseError(key, f"must be an analytic polar table (got {show(v)})")
+
+
+def parse_coaxial(t: Table, names: set) -> dict:
+    raise CaseError("coaxial", "coaxial pairs are not supported yet (got a [coaxial] table)")

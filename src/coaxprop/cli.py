@@ -1,0 +1,97 @@
+"""The `coaxprop` command (CONTRACT.md): solve, demo.
+
+Exit status: 0 success; 2 bad input (one `error:` line naming the key and value); 3 the solution
+did not converge. No traceback reaches the user.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+from .errors import CaseError, ConvergenceError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line and exit 2, like every other bad input
+        self.print_usage(sys.stderr)
+        print(f"error: arguments: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="coaxprop", description="Blade element momentum theory with swirl for propellers, "
+                "coaxial counter-rotating pairs and wingtip pushers.")
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"coaxprop {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    s = sub.add_parser("solve", help="solve one operating point of a case file",
+                       description="Solve one operating point; print a summary table on stdout.")
+    s.add_argument("case", help="case file (TOML, see CONTRACT.md and docs/case-file.md)")
+    s.add_argument("--json", metavar="OUT.json", help="write the result as JSON ('-' for stdout, and nothing else there)")
+    d = sub.add_parser("demo", help="run the built-in default case with report and plots",
+                       description="Harrington rotor 1 alone in hover: summary, JSON and plots.")
+    d.add_argument("--out", metavar="DIR", default="coaxprop-demo", help="output folder (default: coaxprop-demo)")
+    return p
+
+
+def write_json(result: dict, where: str) -> None:
+    text = json.dumps(result, indent=1, allow_nan=False)
+    if where == "-":
+        sys.stdout.write(text + "\n")
+        return
+    try:
+        with open(where, "w") as f:
+            f.write(text + "\n")
+    except OSError as e:
+        raise CaseError("--json", f"cannot write the result: {e.strerror} (got {where!r})") from None
+
+
+def cmd_solve(args) -> int:
+    from .api import solve_case
+
+    result = solve_case(args.case)
+    from .results import summary_table
+
+    table = summary_table(result)
+    if args.json == "-":
+        print(table, file=sys.stderr)
+        write_json(result, "-")
+    else:
+        print(table)
+        if args.json:
+            write_json(result, args.json)
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from .demo import run_demo
+
+    run_demo(args.out)
+    return 0
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return {"solve": cmd_solve, "demo": cmd_demo}[args.command](args)
+    except CaseError as e:
+        print(f"error: {e.key}: {e.message}", file=sys.stderr)
+        return 2
+    except ConvergenceError as e:
+        print(f"error: not converged: {e.message}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # a bug: say so in one line rather than a traceback
+        print(f"error: internal error ({type(e).__name__}: {e}); please report it with the case file", file=sys.stderr)
+        if os.environ.get("COAXPROP_DEBUG"):
+            raise
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

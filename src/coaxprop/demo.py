@@ -1,0 +1,56 @@
+"""`coaxprop demo`: the built-in default case, Harrington rotor 1 alone in hover."""
+from __future__ import annotations
+
+import csv
+import os
+from importlib import resources
+
+import numpy as np
+
+from .cases import load_case
+from .errors import CaseError
+from .metrics import rotorcraft_coefficients
+from .results import case_result, summary_table
+from .solver import solve
+
+
+def builtin_case_path(name: str = "harrington_rotor1_single.toml") -> str:
+    return str(resources.files("coaxprop") / "data" / name)
+
+
+def _measured_harrington():
+    with open(resources.files("coaxprop") / "data" / "harrington_rotor1_single_hover.csv") as f:
+        rows = list(csv.DictReader(f))
+    return np.array([float(r["CT"]) for r in rows]), np.array([float(r["CP"]) for r in rows])
+
+
+def run_demo(out_dir: str) -> dict:
+    from . import plots
+    from .cli import write_json
+
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        raise CaseError("--out", f"cannot create the output folder: {e.strerror} (got {out_dir!r})") from None
+    case = load_case(builtin_case_path())
+    rotor = case.rotors[0]
+    s = solve(rotor, case.flight, case.environment)
+    result = case_result([s], [])
+    print("coaxprop demo: Harrington rotor 1 alone in hover (NACA TN 2318), "
+          f"collective {np.degrees(rotor.collective):.1f} deg, tip speed {rotor.omega * rotor.radius:.1f} m/s")
+    print(summary_table(result))
+    write_json(result, os.path.join(out_dir, "harrington_rotor1_single.json"))
+    plots.spanwise_loads(result, os.path.join(out_dir, "harrington_rotor1_single_spanwise.png"),
+                         "Harrington rotor 1, single rotor, hover")
+    # collective sweep against the measured CT-CP points
+    ct, cp = [], []
+    for deg in np.linspace(0.0, 14.0, 29):
+        si = solve(rotor.replace(collective=np.radians(deg)), case.flight, case.environment)
+        c = rotorcraft_coefficients(si.thrust, si.torque, si.power, case.environment.density, rotor.radius, rotor.omega)
+        ct.append(c[0]), cp.append(c[2])
+    mct, mcp = _measured_harrington()
+    plots.ct_cp_polar(ct, cp, mct, mcp, os.path.join(out_dir, "harrington_rotor1_single_ct_cp.png"),
+                      "Harrington rotor 1 alone, hover")
+    print(f"wrote {out_dir}/harrington_rotor1_single.json, harrington_rotor1_single_spanwise.png, "
+          f"harrington_rotor1_single_ct_cp.png")
+    return result

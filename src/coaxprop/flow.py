@@ -1,0 +1,133 @@
+"""Flight state and inflow fields: what air arrives at each blade element before this rotor's induction.
+
+Frames (METHOD.md section 1). Body axes: x forward, y right, z down. Each rotor has its own axes:
+z_r along the rotor axis pointing downstream (the way its slipstream goes), x_r in the disk plane,
+the projection of the body's aft direction (-x) on the plane, or of body +z (down) for a rotor whose
+axis lies along x; y_r = z_r x x_r. A blade at azimuth psi (measured from x_r in the direction of
+rotation) lies along e_r = cos(psi) x_r + s sin(psi) y_r and moves along
+e_t = -sin(psi) x_r + s cos(psi) y_r, with s = -1 for a rotor turning counter-clockwise seen from
+upstream (angular velocity pointing upstream) and s = +1 for clockwise.
+
+At an element the air velocity relative to the rotor, V, gives the three components the solver
+uses: axial U_z = V . z_r (positive downstream), azimuthal U_theta = -V . e_t (positive against
+the blade's motion, adding to Omega r) and radial U_r = V . e_r.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+FieldFunction = Callable[[np.ndarray, np.ndarray], tuple]
+
+
+@dataclass(frozen=True)
+class Mount:
+    """Where a rotor sits on the vehicle and where it points.
+
+    position: hub position relative to the centre of gravity, body axes [m]
+    axis: unit vector of the rotor axis (downstream), body axes; [0, 0, 1] is a lifting rotor
+          blowing down, [-1, 0, 0] a propeller blowing aft
+    """
+
+    position: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    axis: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
+
+    def rotor_axes(self) -> np.ndarray:
+        """Rows x_r, y_r, z_r of the rotor frame in body axes (a rotation matrix body -> rotor)."""
+        z = np.asarray(self.axis, dtype=float)
+        z = z / np.linalg.norm(z)
+        ref = np.array([-1.0, 0.0, 0.0]) if abs(z[0]) < 0.999 else np.array([0.0, 0.0, 1.0])
+        x = ref - np.dot(ref, z) * z
+        x /= np.linalg.norm(x)
+        return np.array([x, np.cross(z, x), z])
+
+
+def tilt_axis(tilt: float) -> np.ndarray:
+    """Rotor axis tilted by `tilt` [rad] from body down (0, hover) towards body aft (pi/2, cruise)."""
+    return np.array([-np.sin(tilt), 0.0, np.cos(tilt)])
+
+
+@dataclass(frozen=True)
+class FlightState:
+    """The air and the vehicle's motion.
+
+    velocity, inflow_angle: the oncoming flow relative to the rotor, its speed [m/s] and its angle
+        to the rotor axis [rad] (0 axial from ahead, pi/2 edgewise, pi axial from behind), with the
+        in-plane part along x_r (CONTRACT.md); or instead
+    vehicle_velocity: the vehicle's velocity through the air mass, body axes [m/s]
+    wind, gust: velocity of the air mass relative to the ground, body axes [m/s]; they add
+    body_rates: roll, pitch and yaw rates p, q, r about the centre of gravity, body axes [rad/s]
+    """
+
+    velocity: float = 0.0
+    inflow_angle: float = 0.0
+    vehicle_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    wind: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    gust: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    body_rates: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@dataclass(frozen=True)
+class Environment:
+    """The air: density [kg/m^3], kinematic viscosity [m^2/s], speed of sound [m/s]."""
+
+    density: float = 1.225
+    viscosity: float = 1.46e-5
+    speed_of_sound: float = 340.3
+
+
+@dataclass(frozen=True)
+class InflowField:
+    """An extra inflow: function(r [m], psi [rad]) -> (U_z, U_theta, U_r) [m/s], in the element
+    components above, broadcastable to the shape of r and psi. jump_radii [m] are radii where it is
+    discontinuous: the rotor places a double section there, and the field is evaluated just inside
+    (inner copy) and just outside (outer copy) of each."""
+
+    function: FieldFunction
+    jump_radii: tuple = ()
+
+    def __call__(self, r, psi):
+        return self.function(r, psi)
+
+
+def jump_radii(fields: Sequence[InflowField]) -> list[float]:
+    return sorted({float(x) for f in fields for x in f.jump_radii})
+
+
+def freestream_in_rotor_axes(state: FlightState, mount: Mount) -> np.ndarray:
+    """Uniform part of the air velocity relative to the hub, rotor axes [m/s]."""
+    axes = mount.rotor_axes()
+    contract = state.velocity * np.array([np.sin(state.inflow_angle), 0.0, np.cos(state.inflow_angle)])
+    hub_body = (np.asarray(state.wind) + np.asarray(state.gust) - np.asarray(state.vehicle_velocity)
+                - np.cross(state.body_rates, mount.position))
+    return contract + axes @ hub_body
+
+
+def element_inflow(state: FlightState, mount: Mount, rotation_sign: int, r, psi,
+                   fields: Sequence[InflowField] = (), r_eval=None):
+    """Arriving velocity components (U_z, U_theta, U_r) [m/s] at radii r [m] (last axis) and
+    azimuths psi [rad] (second-to-last axis). Fields are evaluated at r_eval (default r), which
+    differs from r only at double sections."""
+    r = np.asarray(r, dtype=float)[None, :]
+    psi = np.asarray(psi, dtype=float)[:, None]
+    s = rotation_sign
+    axes = mount.rotor_axes()
+    v0 = freestream_in_rotor_axes(state, mount)
+    omega = axes @ np.asarray(state.body_rates, dtype=float)  # body rates in rotor axes
+    cos, sin = np.cos(psi), np.sin(psi)
+    # velocity of the element relative to the hub due to body rates: omega x (r e_r)
+    er = np.stack([cos + 0 * r, s * sin + 0 * r, 0 * cos + 0 * r])
+    et = np.stack([-sin + 0 * r, s * cos + 0 * r, 0 * cos + 0 * r])
+    rot = np.cross(omega, np.moveaxis(er, 0, -1) * r[..., None])  # (n_az, n_r, 3)
+    v = v0 - rot
+    uz = v[..., 2]
+    ut = -(v[..., 0] * et[0] + v[..., 1] * et[1])
+    ur = v[..., 0] * er[0] + v[..., 1] * er[1]
+    if fields:
+        re = r if r_eval is None else np.asarray(r_eval, dtype=float)[None, :]
+        for f in fields:
+            az, at, ar = (np.broadcast_to(np.asarray(x, dtype=float), uz.shape) for x in f(re, psi))
+            uz, ut, ur = uz + az, ut + at, ur + ar
+    return uz, ut, ur

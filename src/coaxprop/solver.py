@@ -1,0 +1,134 @@
+"""A rotor in an inflow field: discretise, solve every element, integrate (DESIGN.md: one solver).
+
+The rotor is cut into sections along the radius (its own, plus a double section at every radius
+where an extra field jumps) and azimuth positions evenly spread over a revolution, each solved
+quasi-statically (METHOD.md sections 3, 4). Loads are integrated trapezoidally over the sections
+and averaged over azimuth; their azimuthal variation gives the in-plane hub force and moments.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from .bemt import Sections, SectionSolution, require_converged, solve_sections
+from .flow import Environment, FlightState, InflowField, element_inflow, freestream_in_rotor_axes, jump_radii
+from .geometry import Blade, trapezoid_weights, with_sections
+from .rotor import Rotor
+
+DEFAULT_ASYMMETRIC_AZIMUTHS = 36
+_JUMP_OFFSET = 1e-9  # fields are evaluated this fraction of R inside / outside a jump radius
+
+
+@dataclass(frozen=True)
+class RotorSolution:
+    """A solved rotor. Element arrays have shape (n_azimuth, n_radius).
+
+    blade: the blade as discretised (with any double sections); psi: azimuths [rad]
+    elements: SectionSolution; ux, ut, ur: arriving velocity components [m/s]
+    thrust [N] (along -z_r, upstream), torque [N m] (shaft, positive absorbing), power [W]
+    hub_force: in-plane force on the hub (H along x_r, Y along y_r) [N]
+    hub_moment: hub moments about x_r and y_r from the thrust distribution [N m]
+    freestream: uniform air velocity at the hub, rotor axes [m/s]
+    """
+
+    rotor: Rotor
+    environment: Environment
+    blade: Blade
+    psi: np.ndarray
+    elements: SectionSolution
+    ux: np.ndarray
+    ut: np.ndarray
+    ur: np.ndarray
+    thrust: float
+    torque: float
+    power: float
+    hub_force: np.ndarray
+    hub_moment: np.ndarray
+    freestream: np.ndarray
+
+    @property
+    def dT_dr(self) -> np.ndarray:
+        """Azimuth-averaged thrust per unit span [N/m]."""
+        return self.elements.dT.mean(axis=0)
+
+    @property
+    def dQ_dr(self) -> np.ndarray:
+        """Azimuth-averaged torque per unit span [N m/m]."""
+        return self.elements.dQ.mean(axis=0)
+
+    @property
+    def turbulent_wake_fraction(self) -> float:
+        """Share of the elements solved in the empirical turbulent-wake band."""
+        return float(np.mean(self.elements.turbulent_wake))
+
+
+def discretise(rotor: Rotor, fields: Sequence[InflowField] = ()) -> tuple[Blade, np.ndarray]:
+    """The blade with double sections at the fields' jump radii, and the radii at which the fields
+    are evaluated (nudged inward for inner copies and outward for outer copies)."""
+    jumps = jump_radii(fields)
+    blade = with_sections(rotor.blade, jumps, double=True) if jumps else rotor.blade
+    r_eval = blade.r + blade.side * _JUMP_OFFSET * blade.radius
+    return blade, r_eval
+
+
+def azimuths(n: int) -> np.ndarray:
+    return 2.0 * np.pi * np.arange(n) / n
+
+
+def choose_azimuth_count(rotor: Rotor, state: FlightState, r, r_eval, fields=()) -> int:
+    """The rotor's own azimuth count, else 1 where the inflow does not vary with azimuth (checked
+    at 12 positions, to 1e-12 of the tip speed), else DEFAULT_ASYMMETRIC_AZIMUTHS."""
+    if rotor.azimuths is not None:
+        return rotor.azimuths
+    psi = azimuths(12) + 0.1234
+    uz, ut, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, r, psi, fields, r_eval)
+    scale = 1e-12 * rotor.omega * rotor.radius
+    spread = max(np.ptp(uz, axis=0).max(), np.ptp(ut, axis=0).max())
+    return 1 if spread <= scale else DEFAULT_ASYMMETRIC_AZIMUTHS
+
+
+def integrate(blade: Blade, psi, dT, dQ, rotation_sign: int):
+    """Thrust, torque, in-plane hub force (H, Y) and hub moments (Mx, My) from element loads.
+
+    Azimuth means of the trapezoidal integrals over the sections. The in-plane force is the
+    blades' profile and induced drag, -(dQ/dr / r) e_t; the moments are those of the thrust
+    acting at r e_r: M = Int r e_r x (-dT z_r) dr.
+    """
+    wr = trapezoid_weights(blade.r)
+    r = blade.r
+    s = rotation_sign
+    cos, sin = np.cos(psi)[:, None], np.sin(psi)[:, None]
+    thrust = float(np.mean(dT @ wr))
+    torque = float(np.mean(dQ @ wr))
+    fx = np.mean((dQ / r * sin) @ wr)
+    fy = np.mean((-s * dQ / r * cos) @ wr)
+    mx = np.mean((-s * r * dT * sin) @ wr)
+    my = np.mean((r * dT * cos) @ wr)
+    return thrust, torque, np.array([fx, fy]), np.array([mx, my])
+
+
+def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
+          fields: Sequence[InflowField] = (), xtol: float = 1e-12) -> RotorSolution:
+    """Solve one rotor in the flight state plus any extra inflow fields.
+
+    Raises ConvergenceError if any element fails to converge.
+    """
+    blade, r_eval = discretise(rotor, fields)
+    n_az = choose_azimuth_count(rotor, state, blade.r, r_eval, fields)
+    psi = azimuths(n_az)
+    ux, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval)
+    ut = rotor.omega * blade.r[None, :] + uth
+    p = Sections(r=blade.r, chord=blade.chord, pitch=blade.twist + rotor.collective, ux=ux, ut=ut,
+                 blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
+                 polar=rotor.polar, density=environment.density, viscosity=environment.viscosity,
+                 speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
+                 hub_loss=rotor.hub_loss)
+    el = solve_sections(p, xtol=xtol)
+    require_converged(el, f"rotor {rotor.name}", blade.r[None, :])
+    thrust, torque, force, moment = integrate(blade, psi, el.dT, el.dQ, rotor.rotation_sign)
+    return RotorSolution(rotor=rotor, environment=environment, blade=blade, psi=psi, elements=el,
+                         ux=ux, ut=ut, ur=ur, thrust=thrust, torque=torque,
+                         power=torque * rotor.omega, hub_force=force, hub_moment=moment,
+                         freestream=freestream_in_rotor_axes(state, rotor.mount))
