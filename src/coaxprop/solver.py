@@ -73,6 +73,14 @@ def discretise(rotor: Rotor, fields: Sequence[InflowField] = ()) -> tuple[Blade,
     return blade, r_eval
 
 
+def bind_polar(polar, r_R):
+    """The polar as the solver calls it for sections at r_R: a polar that varies along the blade
+    (several airfoils, blended by position) provides `at_radii(r_R)` returning a callable bound to
+    those sections (arrays whose last axis is the section); a single polar is used as it is."""
+    at = getattr(polar, "at_radii", None)
+    return at(np.asarray(r_R)) if at is not None else polar
+
+
 def azimuths(n: int) -> np.ndarray:
     return 2.0 * np.pi * np.arange(n) / n
 
@@ -122,7 +130,7 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
     ut = rotor.omega * blade.r[None, :] + uth
     p = Sections(r=blade.r, chord=blade.chord, pitch=blade.twist + rotor.collective, ux=ux, ut=ut,
                  blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
-                 polar=rotor.polar, density=environment.density, viscosity=environment.viscosity,
+                 polar=bind_polar(rotor.polar, blade.r / blade.radius), density=environment.density, viscosity=environment.viscosity,
                  speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
                  hub_loss=rotor.hub_loss)
     el = solve_sections(p, xtol=xtol)
