@@ -105,15 +105,27 @@ def prandtl_loss(p: Sections, abs_sin_phi):
     F_tip = (2/pi) acos(exp(-B (R - r) / (2 r sin|phi|))),
     F_hub = (2/pi) acos(exp(-B (r - R_hub) / (2 R_hub sin|phi|))),   F = F_tip F_hub >= 1e-12.
     """
-    s = np.maximum(abs_sin_phi, 1e-300)
+    return _loss(loss_exponents(p), abs_sin_phi)
+
+
+def loss_exponents(p: Sections):
+    """(k_tip, k_hub): F = (2/pi) acos(exp(-k / sin|phi|)) for each; None where not applied."""
+    k_tip = p.blades * np.maximum(p.radius - p.r, 0.0) / (2.0 * p.r) if p.tip_loss else None
+    k_hub = (p.blades * np.maximum(p.r - p.hub_radius, 0.0) / (2.0 * p.hub_radius)
+             if p.hub_loss and p.hub_radius > 0.0 else None)
+    return k_tip, k_hub
+
+
+def _loss(k, abs_sin_phi):
+    k_tip, k_hub = k
+    inv = 1.0 / np.maximum(abs_sin_phi, 1e-300)
     F = 1.0
-    if p.tip_loss:
-        k = p.blades * np.maximum(p.radius - p.r, 0.0) / (2.0 * p.r)
-        F = (2.0 / np.pi) * np.arccos(np.exp(-k / s))
-    if p.hub_loss and p.hub_radius > 0.0:
-        k = p.blades * np.maximum(p.r - p.hub_radius, 0.0) / (2.0 * p.hub_radius)
-        F = F * (2.0 / np.pi) * np.arccos(np.exp(-k / s))
-    return np.maximum(F, F_FLOOR)
+    if k_tip is not None:
+        F = np.arccos(np.exp(-k_tip * inv))
+    if k_hub is not None:
+        F = F * np.arccos(np.exp(-k_hub * inv))
+    scale = (2.0 / np.pi) ** ((k_tip is not None) + (k_hub is not None))
+    return np.maximum(F * scale, F_FLOOR)
 
 
 def turbulent_wake_g(s):
@@ -124,18 +136,20 @@ def turbulent_wake_g(s):
     return np.where(s <= -1.0, buhl, cubic)
 
 
-def _state(phi, p: Sections):
-    """Everything at phi: (W, w, alpha, cl, cd, F, q, band, reynolds, mach)."""
+def _state(phi, p: Sections, k=None):
+    """Everything at phi: (W, w, alpha, cl, cd, F, q, band, reynolds, mach); k: loss_exponents(p)."""
     sin, cos = np.sin(phi), np.cos(phi)
     W = p.ux * sin + p.ut * cos
     w = p.ut * sin - p.ux * cos
     alpha = p.pitch - phi
     Wpos = np.maximum(W, 1e-300)
-    reynolds = Wpos * p.chord / p.viscosity
-    mach = Wpos / p.speed_of_sound
+    if getattr(p.polar, "uses_flow", True):
+        reynolds, mach = Wpos * (p.chord / p.viscosity), Wpos * (1.0 / p.speed_of_sound)
+    else:  # a polar that ignores Reynolds and Mach numbers is spared computing them each step
+        reynolds = mach = None
     cl, cd = p.polar(alpha, reynolds, mach)
     abs_sin = np.abs(sin)
-    F = prandtl_loss(p, abs_sin)
+    F = _loss(loss_exponents(p) if k is None else k, abs_sin)
     wa = w * cos
     band = (p.ux * wa < 0.0) & (np.abs(p.ux) < -BAND_EDGE * np.abs(wa))
     q = abs_sin
@@ -145,10 +159,10 @@ def _state(phi, p: Sections):
     return W, w, alpha, cl, cd, F, q, band, reynolds, mach
 
 
-def residual(phi, p: Sections):
-    """f(phi) = 4 pi r F q w - (B c cl / 2) W [m^2/s] (module docstring)."""
-    W, w, _, cl, _, F, q, *_ = _state(phi, p)
-    return 4.0 * np.pi * p.r * F * q * w - 0.5 * p.blades * p.chord * cl * W
+def residual(phi, p: Sections, k=None):
+    """f(phi) = 4 pi r F q w - (B c cl / 2) W [m^2/s] (module docstring); k: loss_exponents(p)."""
+    W, w, _, cl, _, F, q, *_ = _state(phi, p, k)
+    return (4.0 * np.pi) * p.r * F * q * w - (0.5 * p.blades) * p.chord * cl * W
 
 
 def brackets(p: Sections):
@@ -160,44 +174,83 @@ def brackets(p: Sections):
     positive = cl0 >= 0.0
     lower = np.where(positive, phi0, phi0 - half)
     upper = np.where(positive, phi0 + half, phi0)
-    return lower, upper, phi0
+    return lower, upper, phi0, cl0, V0
+
+
+def first_guess(p: Sections, phi0, cl0, V0):
+    """An estimate of phi - phi0 from the residual linearised about phi0 (small induced angle d,
+    cl = cl0 - a d, W = |V0|, F from the estimate itself): the classical closed-form BEMT,
+    4 pi r F cos(phi0) d^2 + (4 pi r F sin(phi0) + B c a / 2) d - B c cl0 / 2 = 0.
+    Only used to narrow the bracket; the root itself comes from the bracketed search."""
+    step = 1e-3
+    cl1, _ = p.polar(p.pitch - phi0 - step, V0 * p.chord / p.viscosity, V0 / p.speed_of_sound)
+    a = np.maximum((cl0 - cl1) / step, 0.5)
+    half_bc = 0.5 * p.blades * p.chord
+    c = half_bc * cl0
+    d = 0.0
+    for _ in range(2):
+        F = prandtl_loss(p, np.abs(np.sin(phi0 + d)))
+        k = 4.0 * np.pi * p.r * F
+        A, b = k * np.cos(phi0), k * np.sin(phi0) + half_bc * a
+        disc = b * b + 4.0 * A * c
+        root = 2.0 * c / (b + np.sign(c) * np.sqrt(np.maximum(disc, 0.0)))
+        d = np.clip(np.where((disc > 0.0) & (b > 0.0), root, c / np.maximum(np.abs(b), 1e-30)), -1.2, 1.2)
+    return d
+
+
+def narrowed_brackets(f, p: Sections, lower, upper, phi0, cl0, V0):
+    """Brackets narrowed around the first guess: f is evaluated at phi0 + 0.7 d and phi0 + 1.4 d
+    (inside the full bracket) and the sub-interval where f changes sign is kept. Always a valid
+    bracket, since f(phi0) and f at the full bracket's far end have opposite signs."""
+    d = first_guess(p, phi0, cl0, V0)
+    g1 = np.clip(phi0 + 0.7 * d, lower, upper)
+    g2 = np.clip(phi0 + 1.4 * d, lower, upper)
+    near, far = np.minimum(g1, g2), np.maximum(g1, g2)
+    fn, ff = f(np.stack([near, far]))
+    fl, fu = f(np.stack([lower, upper]))
+    s_l = np.sign(fl)
+    # [lower, near] if f changes sign there, else [near, far] if it does there, else [far, upper]
+    in_low = np.sign(fn) != s_l
+    in_mid = ~in_low & (np.sign(ff) != s_l)
+    a = np.where(in_low, lower, np.where(in_mid, near, far))
+    b = np.where(in_low, near, np.where(in_mid, far, upper))
+    fa = np.where(in_low, fl, np.where(in_mid, fn, ff))
+    fb = np.where(in_low, fn, np.where(in_mid, ff, fu))
+    return a, b, fa, fb, fl, fu
 
 
 def chandrupatla(f, a, b, fa, fb, xtol=1e-12, maxiter=100):
     """Vectorised Chandrupatla root finder on brackets [a, b] with f(a) f(b) <= 0.
 
     Returns (root, converged). Inverse quadratic interpolation where it is safe, bisection
-    otherwise (Chandrupatla 1997; the form of Scherer, Computational Physics, 2010).
+    otherwise (Chandrupatla 1997; the form of Scherer, Computational Physics, 2010). Converged
+    elements keep their root while the others iterate.
     """
-    t = np.full(np.shape(a), 0.5)
+    t = 0.5
     c, fc = b, fb
     xm = np.where(np.abs(fa) < np.abs(fb), a, b)
     done = (fa == 0.0) | (fb == 0.0)
+    tol = 4.0 * np.finfo(float).eps * np.abs(xm) + xtol
     for _ in range(maxiter):
         xt = a + t * (b - a)
         ft = f(xt)
-        same = np.sign(ft) == np.sign(fa)
+        same = (ft > 0.0) == (fa > 0.0)
         c, fc, b, fb = (np.where(same, a, b), np.where(same, fa, fb),
                         np.where(same, b, a), np.where(same, fb, fa))
         a, fa = xt, ft
         small = np.abs(fa) < np.abs(fb)
-        xm_new = np.where(small, a, b)
-        fm = np.where(small, fa, fb)
-        xm = np.where(done, xm, xm_new)
-        tol = 4.0 * np.finfo(float).eps * np.abs(xm) + xtol
-        width = np.abs(b - c)
-        tlim = tol / np.maximum(width, 1e-300)
-        done = done | (tlim > 0.5) | (fm == 0.0)
-        if np.all(done):
+        xm = np.where(done, xm, np.where(small, a, b))
+        tlim = tol / np.abs(b - c)
+        done |= (tlim > 0.5) | (fa == 0.0)
+        if done.all():
             break
-        xi = (a - b) / np.where(c == b, 1.0, c - b)
-        ph = (fa - fb) / np.where(fc == fb, 1.0, fc - fb)
-        iqi = (ph * ph < xi) & ((1.0 - ph) ** 2 < 1.0 - xi)
         with np.errstate(divide="ignore", invalid="ignore"):
-            t_iqi = (fa / (fb - fa) * fc / (fb - fc)
-                     + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb))
-        t = np.where(iqi & np.isfinite(t_iqi), t_iqi, 0.5)
-        t = np.clip(t, tlim, 1.0 - tlim)
+            xi = (a - b) / (c - b)
+            ph = (fa - fb) / (fc - fb)
+            iqi = (ph * ph < xi) & ((1.0 - ph) ** 2 < 1.0 - xi)
+            r_ab, r_ac = fa / (fb - fa), fa / (fc - fa)
+            t_iqi = r_ab * fc / (fb - fc) + (c - a) / (b - a) * r_ac * fb / (fc - fb)
+        t = np.clip(np.where(iqi, t_iqi, 0.5), tlim, 1.0 - tlim)
     return xm, done
 
 
@@ -208,13 +261,16 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100) -> Sect
     dQ/dr = B (rho/2) W^2 c (cl sin(phi) + cd cos(phi)) r.
     """
     shape = np.broadcast_shapes(*(np.shape(x) for x in (p.r, p.chord, p.pitch, p.ux, p.ut)))
-    lower, upper, phi0 = (np.broadcast_to(x, shape) for x in brackets(p))
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        f = lambda x: residual(x, p)  # noqa: E731
-        fa, fb = f(lower), f(upper)
-        bracketed = (np.sign(fa) * np.sign(fb) <= 0.0) & np.isfinite(fa) & np.isfinite(fb)
-        phi, ok = chandrupatla(f, lower, upper, fa, fb, xtol=xtol, maxiter=maxiter)
-        W, w, alpha, cl, cd, F, q, band, reynolds, mach = _state(phi, p)
+        lower, upper, phi0, cl0, V0 = (np.broadcast_to(x, shape) for x in brackets(p))
+        k = loss_exponents(p)
+        f = lambda x: residual(x, p, k)  # noqa: E731
+        a, b, fa, fb, fl, fu = narrowed_brackets(f, p, lower, upper, phi0, cl0, V0)
+        bracketed = (np.sign(fl) * np.sign(fu) <= 0.0) & np.isfinite(fl) & np.isfinite(fu)
+        phi, ok = chandrupatla(f, a, b, fa, fb, xtol=xtol, maxiter=maxiter)
+        W, w, alpha, cl, cd, F, q, band, reynolds, mach = _state(phi, p, k)
+        if reynolds is None:
+            reynolds, mach = W * p.chord / p.viscosity, W / p.speed_of_sound
         k = 0.5 * p.density * p.blades * W * W * p.chord
         sin, cos = np.sin(phi), np.cos(phi)
         dT = k * (cl * cos - cd * sin)

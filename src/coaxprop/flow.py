@@ -15,6 +15,7 @@ the blade's motion, adding to Omega r) and radial U_r = V . e_r.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Callable, Sequence
 
 import numpy as np
@@ -34,14 +35,18 @@ class Mount:
     position: np.ndarray = field(default_factory=lambda: np.zeros(3))
     axis: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
 
-    def rotor_axes(self) -> np.ndarray:
-        """Rows x_r, y_r, z_r of the rotor frame in body axes (a rotation matrix body -> rotor)."""
+    @cached_property
+    def _axes(self) -> np.ndarray:
         z = np.asarray(self.axis, dtype=float)
         z = z / np.linalg.norm(z)
         ref = np.array([-1.0, 0.0, 0.0]) if abs(z[0]) < 0.999 else np.array([0.0, 0.0, 1.0])
         x = ref - np.dot(ref, z) * z
         x /= np.linalg.norm(x)
         return np.array([x, np.cross(z, x), z])
+
+    def rotor_axes(self) -> np.ndarray:
+        """Rows x_r, y_r, z_r of the rotor frame in body axes (a rotation matrix body -> rotor)."""
+        return self._axes
 
 
 def tilt_axis(tilt: float) -> np.ndarray:
@@ -100,8 +105,9 @@ def freestream_in_rotor_axes(state: FlightState, mount: Mount) -> np.ndarray:
     """Uniform part of the air velocity relative to the hub, rotor axes [m/s]."""
     axes = mount.rotor_axes()
     contract = state.velocity * np.array([np.sin(state.inflow_angle), 0.0, np.cos(state.inflow_angle)])
-    hub_body = (np.asarray(state.wind) + np.asarray(state.gust) - np.asarray(state.vehicle_velocity)
-                - np.cross(state.body_rates, mount.position))
+    hub_body = np.asarray(state.wind) + np.asarray(state.gust) - np.asarray(state.vehicle_velocity)
+    if np.any(state.body_rates) and np.any(mount.position):
+        hub_body = hub_body - np.cross(state.body_rates, mount.position)
     return contract + axes @ hub_body
 
 
@@ -109,25 +115,27 @@ def element_inflow(state: FlightState, mount: Mount, rotation_sign: int, r, psi,
                    fields: Sequence[InflowField] = (), r_eval=None):
     """Arriving velocity components (U_z, U_theta, U_r) [m/s] at radii r [m] (last axis) and
     azimuths psi [rad] (second-to-last axis). Fields are evaluated at r_eval (default r), which
-    differs from r only at double sections."""
+    differs from r only at double sections.
+
+    With the body rates omega in rotor axes, an element at r e_r moves relative to the hub at
+    omega x r e_r, so the air arrives at v = v_hub - omega x r e_r.
+    """
     r = np.asarray(r, dtype=float)[None, :]
     psi = np.asarray(psi, dtype=float)[:, None]
     s = rotation_sign
-    axes = mount.rotor_axes()
     v0 = freestream_in_rotor_axes(state, mount)
-    omega = axes @ np.asarray(state.body_rates, dtype=float)  # body rates in rotor axes
+    ox, oy, oz = mount.rotor_axes() @ np.asarray(state.body_rates, dtype=float)
     cos, sin = np.cos(psi), np.sin(psi)
-    # velocity of the element relative to the hub due to body rates: omega x (r e_r)
-    er = np.stack([cos + 0 * r, s * sin + 0 * r, 0 * cos + 0 * r])
-    et = np.stack([-sin + 0 * r, s * cos + 0 * r, 0 * cos + 0 * r])
-    rot = np.cross(omega, np.moveaxis(er, 0, -1) * r[..., None])  # (n_az, n_r, 3)
-    v = v0 - rot
-    uz = v[..., 2]
-    ut = -(v[..., 0] * et[0] + v[..., 1] * et[1])
-    ur = v[..., 0] * er[0] + v[..., 1] * er[1]
+    vx = v0[0] + (s * oz) * r * sin
+    vy = v0[1] - oz * r * cos
+    uz = v0[2] - r * (s * ox * sin - oy * cos)
+    ut = vx * sin - s * vy * cos
+    ur = vx * cos + s * vy * sin
+    shape = np.broadcast_shapes(psi.shape, r.shape)
+    uz, ut, ur = (np.broadcast_to(x, shape) for x in (uz, ut, ur))
     if fields:
         re = r if r_eval is None else np.asarray(r_eval, dtype=float)[None, :]
         for f in fields:
-            az, at, ar = (np.broadcast_to(np.asarray(x, dtype=float), uz.shape) for x in f(re, psi))
+            az, at, ar = (np.broadcast_to(np.asarray(x, dtype=float), shape) for x in f(re, psi))
             uz, ut, ur = uz + az, ut + at, ur + ar
     return uz, ut, ur

@@ -12,7 +12,10 @@ import numpy as np
 
 def wrap_angle(alpha):
     """Angle wrapped into [-pi, pi) [rad]."""
-    return (np.asarray(alpha) + np.pi) % (2.0 * np.pi) - np.pi
+    alpha = np.asarray(alpha)
+    if np.all(np.abs(alpha) < np.pi):
+        return alpha
+    return (alpha + np.pi) % (2.0 * np.pi) - np.pi
 
 
 def viterna_cd_max(aspect_ratio: float) -> float:
@@ -58,6 +61,7 @@ class AnalyticPolar:
     cd1: float  # [1/rad]
     cd2: float  # [1/rad^2]
     cd_max: float = 1.3  # post-stall maximum drag (Viterna: 1.11 + 0.018 AR)
+    uses_flow = False  # no Reynolds-number or Mach dependence (CONTRACT.md)
 
     @property
     def stall_angles(self) -> tuple[float, float]:

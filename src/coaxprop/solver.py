@@ -90,6 +90,10 @@ def choose_azimuth_count(rotor: Rotor, state: FlightState, r, r_eval, fields=())
     at 12 positions, to 1e-12 of the tip speed), else DEFAULT_ASYMMETRIC_AZIMUTHS."""
     if rotor.azimuths is not None:
         return rotor.azimuths
+    if not fields and not np.any(state.body_rates):
+        v0 = freestream_in_rotor_axes(state, rotor.mount)
+        in_plane = np.hypot(v0[0], v0[1])
+        return 1 if in_plane <= 1e-12 * rotor.omega * rotor.radius else DEFAULT_ASYMMETRIC_AZIMUTHS
     psi = azimuths(12) + 0.1234
     uz, ut, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, r, psi, fields, r_eval)
     scale = 1e-12 * rotor.omega * rotor.radius
