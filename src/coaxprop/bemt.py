@@ -34,7 +34,7 @@ tip or hub station, where the root becomes cl = 0). The root is found by Chandru
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -188,7 +188,7 @@ def first_guess(p: Sections, phi0, cl0, V0):
     half_bc = 0.5 * p.blades * p.chord
     c = half_bc * cl0
     d = 0.0
-    for _ in range(2):
+    for _ in range(4):
         F = prandtl_loss(p, np.abs(np.sin(phi0 + d)))
         k = 4.0 * np.pi * p.r * F
         A, b = k * np.cos(phi0), k * np.sin(phi0) + half_bc * a
@@ -201,49 +201,82 @@ def first_guess(p: Sections, phi0, cl0, V0):
 def narrowed_brackets(f, p: Sections, lower, upper, phi0, cl0, V0):
     """Brackets narrowed around the first guess: f is evaluated at phi0 + 0.7 d and phi0 + 1.4 d
     (inside the full bracket) and the sub-interval where f changes sign is kept. Always a valid
-    bracket, since f(phi0) and f at the full bracket's far end have opposite signs."""
+    bracket, since f(phi0) = -(B c cl0 / 2) |V0| and f at the full bracket's far end have
+    opposite signs. Returns (a, b, f(a), f(b)); f at the far end is evaluated only where used."""
     d = first_guess(p, phi0, cl0, V0)
     g1 = np.clip(phi0 + 0.7 * d, lower, upper)
     g2 = np.clip(phi0 + 1.4 * d, lower, upper)
     near, far = np.minimum(g1, g2), np.maximum(g1, g2)
-    fn, ff = f(np.stack([near, far]))
-    fl, fu = f(np.stack([lower, upper]))
-    s_l = np.sign(fl)
-    # [lower, near] if f changes sign there, else [near, far] if it does there, else [far, upper]
-    in_low = np.sign(fn) != s_l
-    in_mid = ~in_low & (np.sign(ff) != s_l)
+    n = near.size
+    fboth = f(np.concatenate([near, far]), np.tile(np.arange(n), 2))
+    fn, ff = fboth[:n], fboth[n:]
+    f0 = -0.5 * p.blades * p.chord * cl0 * V0  # f(phi0): w = 0, W = |V0|
+    positive = cl0 >= 0.0
+    fl = np.where(positive, f0, np.nan)  # the far end's value, filled in below where needed
+    fu = np.where(positive, np.nan, f0)
+    # f < 0 at the lower end in both cases: f(phi0) < 0 for positive loading, and at
+    # phi0 - pi/2 (w = -|V0|) for negative loading
+    in_low = fn >= 0.0
+    in_mid = ~in_low & (ff >= 0.0)
+    in_high = ~in_low & ~in_mid
+    need_l, need_u = in_low & ~positive, in_high & positive
+    for need, ends, values in ((need_l, lower, fl), (need_u, upper, fu)):
+        i = np.flatnonzero(need)
+        if i.size:
+            values[i] = f(ends[i], i)
     a = np.where(in_low, lower, np.where(in_mid, near, far))
     b = np.where(in_low, near, np.where(in_mid, far, upper))
     fa = np.where(in_low, fl, np.where(in_mid, fn, ff))
     fb = np.where(in_low, fn, np.where(in_mid, ff, fu))
-    return a, b, fa, fb, fl, fu
+    return a, b, fa, fb
+
+
+COMPACT_ABOVE = 2048  # element count above which converged elements leave the working set
 
 
 def chandrupatla(f, a, b, fa, fb, xtol=1e-12, maxiter=100):
-    """Vectorised Chandrupatla root finder on brackets [a, b] with f(a) f(b) <= 0.
+    """Vectorised Chandrupatla root finder on flat brackets [a, b] with f(a) f(b) <= 0.
 
+    f(x, idx) evaluates the function of the elements idx (an index array, or None for all).
     Returns (root, converged). Inverse quadratic interpolation where it is safe, bisection
-    otherwise (Chandrupatla 1997; the form of Scherer, Computational Physics, 2010). Converged
-    elements keep their root while the others iterate.
+    otherwise (Chandrupatla 1997; the form of Scherer, Computational Physics, 2010). Elements
+    that have converged leave the working set, so the slowest few do not cost a full sweep.
     """
-    t = 0.5
+    root = np.where(np.abs(fa) < np.abs(fb), a, b)
+    converged = (fa == 0.0) | (fb == 0.0)
+    idx = np.flatnonzero(~converged)
+    a, b, fa, fb = a[idx], b[idx], fa[idx], fb[idx]
     c, fc = b, fb
-    xm = np.where(np.abs(fa) < np.abs(fb), a, b)
-    done = (fa == 0.0) | (fb == 0.0)
-    tol = 4.0 * np.finfo(float).eps * np.abs(xm) + xtol
+    t = np.full(idx.size, 0.5)
+    tol = 4.0 * np.finfo(float).eps * np.abs(root[idx]) + xtol
+    full = idx.size == root.size
+    compact = root.size > COMPACT_ABOVE
     for _ in range(maxiter):
+        if idx.size == 0:
+            break
         xt = a + t * (b - a)
-        ft = f(xt)
+        ft = f(xt, None if full else idx)
         same = (ft > 0.0) == (fa > 0.0)
         c, fc, b, fb = (np.where(same, a, b), np.where(same, fa, fb),
                         np.where(same, b, a), np.where(same, fb, fa))
         a, fa = xt, ft
-        small = np.abs(fa) < np.abs(fb)
-        xm = np.where(done, xm, np.where(small, a, b))
+        xm = np.where(np.abs(fa) < np.abs(fb), a, b)
         tlim = tol / np.abs(b - c)
-        done |= (tlim > 0.5) | (fa == 0.0)
-        if done.all():
-            break
+        done = (tlim > 0.5) | (fa == 0.0)
+        if compact and done.any():
+            root[idx[done]] = xm[done]
+            converged[idx[done]] = True
+            keep = ~done
+            idx, a, b, c, fa, fb, fc, tol, tlim = (x[keep] for x in (idx, a, b, c, fa, fb, fc, tol, tlim))
+            full = False
+            if idx.size == 0:
+                break
+        elif not compact:  # small problems: every element iterates, each keeps its first root
+            new = done & ~converged[idx]
+            root[idx[new]] = xm[new]
+            converged[idx[new]] = True
+            if converged[idx].all():
+                break
         with np.errstate(divide="ignore", invalid="ignore"):
             xi = (a - b) / (c - b)
             ph = (fa - fb) / (fc - fb)
@@ -251,7 +284,36 @@ def chandrupatla(f, a, b, fa, fb, xtol=1e-12, maxiter=100):
             r_ab, r_ac = fa / (fb - fa), fa / (fc - fa)
             t_iqi = r_ab * fc / (fb - fc) + (c - a) / (b - a) * r_ac * fb / (fc - fb)
         t = np.clip(np.where(iqi, t_iqi, 0.5), tlim, 1.0 - tlim)
-    return xm, done
+    return root, converged
+
+
+def bind_polar(polar, r_R):
+    """The polar as called for elements at r_R (an array shaped like the elements): a polar that
+    varies along the blade (several airfoils, blended by position) provides `at_radii(r_R)`,
+    returning a callable bound to those elements; a single polar is used as it is."""
+    at = getattr(polar, "at_radii", None)
+    return at(np.asarray(r_R)) if at is not None else polar
+
+
+def flatten(p: Sections) -> Sections:
+    """The problem with every element array broadcast to the elements' shape and flattened, and
+    the polar bound to each element's radius."""
+    shape = np.broadcast_shapes(*(np.shape(x) for x in (p.r, p.chord, p.pitch, p.ux, p.ut)))
+    flat = {k: np.ascontiguousarray(np.broadcast_to(getattr(p, k), shape), dtype=float).ravel()
+            for k in ("r", "chord", "pitch", "ux", "ut")}
+    return replace(p, polar=bind_polar(p.polar, flat["r"] / p.radius), **flat)
+
+
+def subset(p: Sections, polar, idx) -> Sections:
+    """The flat problem restricted to the elements idx (polar: the unbound polar)."""
+    r = p.r[idx]
+    return replace(p, r=r, chord=p.chord[idx], pitch=p.pitch[idx], ux=p.ux[idx], ut=p.ut[idx],
+                   polar=bind_polar(polar, r / p.radius))
+
+
+CHUNK = 16384  # elements solved together: large enough to amortise NumPy's call overhead,
+               # small enough for the working arrays to stay in cache (measured 3x faster than
+               # one pass over 500,000 elements)
 
 
 def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100) -> SectionSolution:
@@ -259,26 +321,46 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100) -> Sect
 
     dT/dr = B (rho/2) W^2 c (cl cos(phi) - cd sin(phi)),
     dQ/dr = B (rho/2) W^2 c (cl sin(phi) + cd cos(phi)) r.
+
+    p.polar is the blade's polar, unbound (see bind_polar). Arrays broadcast to the elements'
+    shape (..., n_azimuth, n_radius); the solution has that shape.
     """
     shape = np.broadcast_shapes(*(np.shape(x) for x in (p.r, p.chord, p.pitch, p.ux, p.ut)))
+    fp = flatten(p)
+    n = fp.r.size
+    if n <= CHUNK:
+        out = _solve_flat(fp, p.polar, xtol, maxiter)
+    else:
+        parts = [_solve_flat(subset(fp, p.polar, slice(i, i + CHUNK)), p.polar, xtol, maxiter)
+                 for i in range(0, n, CHUNK)]
+        out = {k: np.concatenate([part[k] for part in parts]) for k in parts[0]}
+    return SectionSolution(**{name: np.reshape(v, shape) for name, v in out.items()})
+
+
+def _solve_flat(fp: Sections, polar, xtol, maxiter) -> dict:
+    """solve_sections on a flat problem whose polar is bound (polar: the unbound one)."""
+    k = loss_exponents(fp)
+
+    def f(x, idx=None):
+        if idx is None:
+            return residual(x, fp, k)
+        return residual(x, subset(fp, polar, idx), tuple(None if e is None else e[idx] for e in k))
+
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        lower, upper, phi0, cl0, V0 = (np.broadcast_to(x, shape) for x in brackets(p))
-        k = loss_exponents(p)
-        f = lambda x: residual(x, p, k)  # noqa: E731
-        a, b, fa, fb, fl, fu = narrowed_brackets(f, p, lower, upper, phi0, cl0, V0)
-        bracketed = (np.sign(fl) * np.sign(fu) <= 0.0) & np.isfinite(fl) & np.isfinite(fu)
+        lower, upper, phi0, cl0, V0 = brackets(fp)
+        a, b, fa, fb = narrowed_brackets(f, fp, lower, upper, phi0, cl0, V0)
+        bracketed = (np.sign(fa) * np.sign(fb) <= 0.0) & np.isfinite(fa) & np.isfinite(fb)
         phi, ok = chandrupatla(f, a, b, fa, fb, xtol=xtol, maxiter=maxiter)
-        W, w, alpha, cl, cd, F, q, band, reynolds, mach = _state(phi, p, k)
+        W, w, alpha, cl, cd, F, q, band, reynolds, mach = _state(phi, fp, k)
         if reynolds is None:
-            reynolds, mach = W * p.chord / p.viscosity, W / p.speed_of_sound
-        k = 0.5 * p.density * p.blades * W * W * p.chord
+            reynolds, mach = W * fp.chord / fp.viscosity, W / fp.speed_of_sound
+        kk = 0.5 * fp.density * fp.blades * W * W * fp.chord
         sin, cos = np.sin(phi), np.cos(phi)
-        dT = k * (cl * cos - cd * sin)
-        dQ = k * (cl * sin + cd * cos) * p.r
+        dT = kk * (cl * cos - cd * sin)
+        dQ = kk * (cl * sin + cd * cos) * fp.r
     converged = ok & bracketed & np.isfinite(phi) & np.isfinite(dT) & np.isfinite(dQ)
-    return SectionSolution(phi=phi, alpha=alpha, W=W, w=w, cl=cl, cd=cd, F=F, q=q,
-                           reynolds=reynolds, mach=mach, dT=dT, dQ=dQ,
-                           turbulent_wake=band, converged=converged)
+    return dict(phi=phi, alpha=alpha, W=W, w=w, cl=cl, cd=cd, F=F, q=q, reynolds=reynolds, mach=mach,
+                dT=dT, dQ=dQ, turbulent_wake=band, converged=converged)
 
 
 def momentum_loads(p: Sections, s: SectionSolution):

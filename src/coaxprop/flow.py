@@ -112,10 +112,11 @@ def freestream_in_rotor_axes(state: FlightState, mount: Mount) -> np.ndarray:
 
 
 def element_inflow(state: FlightState, mount: Mount, rotation_sign: int, r, psi,
-                   fields: Sequence[InflowField] = (), r_eval=None):
+                   fields: Sequence[InflowField] = (), r_eval=None, hub_velocity=None):
     """Arriving velocity components (U_z, U_theta, U_r) [m/s] at radii r [m] (last axis) and
     azimuths psi [rad] (second-to-last axis). Fields are evaluated at r_eval (default r), which
-    differs from r only at double sections.
+    differs from r only at double sections. hub_velocity (..., 3), rotor axes, replaces the
+    state's uniform freestream, with leading batch axes (for many operating points at once).
 
     With the body rates omega in rotor axes, an element at r e_r moves relative to the hub at
     omega x r e_r, so the air arrives at v = v_hub - omega x r e_r.
@@ -123,15 +124,16 @@ def element_inflow(state: FlightState, mount: Mount, rotation_sign: int, r, psi,
     r = np.asarray(r, dtype=float)[None, :]
     psi = np.asarray(psi, dtype=float)[:, None]
     s = rotation_sign
-    v0 = freestream_in_rotor_axes(state, mount)
+    v0 = freestream_in_rotor_axes(state, mount) if hub_velocity is None else np.asarray(hub_velocity, dtype=float)
+    v0x, v0y, v0z = (v0[..., i, None, None] for i in range(3))
     ox, oy, oz = mount.rotor_axes() @ np.asarray(state.body_rates, dtype=float)
     cos, sin = np.cos(psi), np.sin(psi)
-    vx = v0[0] + (s * oz) * r * sin
-    vy = v0[1] - oz * r * cos
-    uz = v0[2] - r * (s * ox * sin - oy * cos)
+    vx = v0x + (s * oz) * r * sin
+    vy = v0y - oz * r * cos
+    uz = v0z - r * (s * ox * sin - oy * cos)
     ut = vx * sin - s * vy * cos
     ur = vx * cos + s * vy * sin
-    shape = np.broadcast_shapes(psi.shape, r.shape)
+    shape = np.broadcast_shapes(v0x.shape, psi.shape, r.shape)
     uz, ut, ur = (np.broadcast_to(x, shape) for x in (uz, ut, ur))
     if fields:
         re = r if r_eval is None else np.asarray(r_eval, dtype=float)[None, :]

@@ -77,15 +77,21 @@ class AnalyticPolar:
         cl = self.cl_alpha * (a - self.alpha0)
         cd = self.attached_cd(a)
         beyond = (a > hi) | (a < lo)
-        if not np.any(beyond):
+        if not beyond.any():
             return cl, cd
-        # positive stall branch, then the negative one by mirror symmetry (alpha -> -alpha)
+        cl, cd = np.array(cl, ndmin=1), np.array(cd, ndmin=1)
+        beyond = np.array(beyond, ndmin=1)
+        cl[beyond], cd[beyond] = self.post_stall(np.array(a, ndmin=1)[beyond])
+        return cl.reshape(np.shape(a)), cd.reshape(np.shape(a))
+
+    def post_stall(self, a):
+        """cl, cd beyond the stall angles, a in [-pi, pi) outside [alpha_min, alpha_max]."""
+        lo, hi = self.stall_angles
         cl_p, cd_p = _viterna(np.clip(a, hi, 0.5 * np.pi), hi, self.cl_max, self.attached_cd(hi), self.cd_max)
+        # negative stall by mirror symmetry (alpha -> -alpha)
         cl_n, cd_n = _viterna(np.clip(-a, -lo, 0.5 * np.pi), -lo, -self.cl_min, self.attached_cd(lo), self.cd_max)
         s2 = np.sin(a) ** 2
-        cl_r = 0.5 * self.cd_max * np.sin(2.0 * a)
-        cd_r = self.cd_max * s2 + self.cd0 * (1.0 - s2)
         reverse = np.abs(a) > 0.5 * np.pi
-        cl = np.where(a > hi, cl_p, np.where(a < lo, -cl_n, cl))
-        cd = np.where(a > hi, cd_p, np.where(a < lo, cd_n, cd))
-        return np.where(reverse, cl_r, cl), np.where(reverse, cd_r, cd)
+        cl = np.where(reverse, 0.5 * self.cd_max * np.sin(2.0 * a), np.where(a > 0.0, cl_p, -cl_n))
+        cd = np.where(reverse, self.cd_max * s2 + self.cd0 * (1.0 - s2), np.where(a > 0.0, cd_p, cd_n))
+        return cl, cd

@@ -73,14 +73,6 @@ def discretise(rotor: Rotor, fields: Sequence[InflowField] = ()) -> tuple[Blade,
     return blade, r_eval
 
 
-def bind_polar(polar, r_R):
-    """The polar as the solver calls it for sections at r_R: a polar that varies along the blade
-    (several airfoils, blended by position) provides `at_radii(r_R)` returning a callable bound to
-    those sections (arrays whose last axis is the section); a single polar is used as it is."""
-    at = getattr(polar, "at_radii", None)
-    return at(np.asarray(r_R)) if at is not None else polar
-
-
 def azimuths(n: int) -> np.ndarray:
     return 2.0 * np.pi * np.arange(n) / n
 
@@ -134,7 +126,7 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
     ut = rotor.omega * blade.r[None, :] + uth
     p = Sections(r=blade.r, chord=blade.chord, pitch=blade.twist + rotor.collective, ux=ux, ut=ut,
                  blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
-                 polar=bind_polar(rotor.polar, blade.r / blade.radius), density=environment.density, viscosity=environment.viscosity,
+                 polar=rotor.polar, density=environment.density, viscosity=environment.viscosity,
                  speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
                  hub_loss=rotor.hub_loss)
     el = solve_sections(p, xtol=xtol)
@@ -144,3 +136,73 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
                          ux=ux, ut=ut, ur=ur, thrust=thrust, torque=torque,
                          power=torque * rotor.omega, hub_force=force, hub_moment=moment,
                          freestream=freestream_in_rotor_axes(state, rotor.mount))
+
+
+@dataclass(frozen=True)
+class BatchSolution:
+    """Totals of many operating points of one rotor (arrays of shape (n_points,)).
+
+    rpm, collective [rad], velocity [m/s], inflow_angle [rad]: the operating points;
+    thrust [N], torque [N m], power [W]; converged: every element of the point converged.
+    """
+
+    rotor: Rotor
+    environment: Environment
+    rpm: np.ndarray
+    collective: np.ndarray
+    velocity: np.ndarray
+    inflow_angle: np.ndarray
+    thrust: np.ndarray
+    torque: np.ndarray
+    power: np.ndarray
+    converged: np.ndarray
+    azimuths: int
+
+
+def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
+                fields: Sequence[InflowField] = (), *, rpm=None, collective=None, velocity=None,
+                inflow_angle=None, xtol: float = 1e-12) -> BatchSolution:
+    """Solve many operating points of one rotor at once, vectorised over a leading batch axis.
+
+    rpm [1/min], collective [rad], velocity [m/s] and inflow_angle [rad] may be arrays (they
+    broadcast to one batch shape) and replace the rotor's and state's values; the rest of the state
+    (wind, gusts, body rates, fields) is shared. Points that did not converge are flagged in
+    `converged` with NaN loads, never silently given numbers.
+    """
+    n = np.broadcast_shapes(*(np.shape(x) for x in (rpm, collective, velocity, inflow_angle) if x is not None))
+    n = n if n else (1,)
+    rpm = np.broadcast_to(rotor.rpm if rpm is None else np.asarray(rpm, float), n).ravel()
+    collective = np.broadcast_to(rotor.collective if collective is None else np.asarray(collective, float), n).ravel()
+    velocity = np.broadcast_to(state.velocity if velocity is None else np.asarray(velocity, float), n).ravel()
+    angle = np.broadcast_to(state.inflow_angle if inflow_angle is None else np.asarray(inflow_angle, float), n).ravel()
+    blade, r_eval = discretise(rotor, fields)
+    # the uniform freestream of every point: the state's, with velocity and angle replaced
+    rest = freestream_in_rotor_axes(FlightState(wind=state.wind, gust=state.gust,
+                                                vehicle_velocity=state.vehicle_velocity,
+                                                body_rates=state.body_rates), rotor.mount)
+    v0 = rest + velocity[:, None] * np.stack([np.sin(angle), np.zeros_like(angle), np.cos(angle)], axis=1)
+    if rotor.azimuths is not None:
+        n_az = rotor.azimuths
+    else:
+        in_plane = np.hypot(v0[:, 0], v0[:, 1]).max()
+        axisymmetric_rest = choose_azimuth_count(rotor.replace(azimuths=None),
+                                                 FlightState(body_rates=state.body_rates), blade.r, r_eval, fields) == 1
+        n_az = 1 if axisymmetric_rest and in_plane <= 1e-12 * rotor.radius * rpm.min() * np.pi / 30 else DEFAULT_ASYMMETRIC_AZIMUTHS
+    psi = azimuths(n_az)
+    ux, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval, hub_velocity=v0)
+    omega = rpm * np.pi / 30.0
+    ut = omega[:, None, None] * blade.r + uth
+    p = Sections(r=blade.r, chord=blade.chord, pitch=blade.twist + collective[:, None, None], ux=ux, ut=ut,
+                 blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
+                 polar=rotor.polar, density=environment.density,
+                 viscosity=environment.viscosity, speed_of_sound=environment.speed_of_sound,
+                 tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss)
+    el = solve_sections(p, xtol=xtol)
+    wr = trapezoid_weights(blade.r)
+    thrust = (el.dT @ wr).mean(axis=-1)
+    torque = (el.dQ @ wr).mean(axis=-1)
+    ok = el.converged.all(axis=(-2, -1))
+    thrust, torque = np.where(ok, thrust, np.nan), np.where(ok, torque, np.nan)
+    return BatchSolution(rotor=rotor, environment=environment, rpm=rpm, collective=collective, velocity=velocity,
+                         inflow_angle=angle, thrust=thrust, torque=torque, power=torque * omega,
+                         converged=ok, azimuths=n_az)
