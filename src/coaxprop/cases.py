@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from .coaxial import LOWER_ON_UPPER, SLIPSTREAM, SWIRL, TRIM_BY, TRIMS, CoaxialOptions
 from .errors import CaseError
 from .flow import Environment, FlightState, Mount, tilt_axis
 from .formats.geometry_files import read_geometry_file
@@ -29,7 +30,7 @@ class Case:
     environment: Environment
     flight: FlightState
     rotors: tuple
-    coaxial: dict | None = None
+    coaxial: "CoaxialCase | None" = None
     source: str = "<dict>"
 
 
@@ -249,5 +250,42 @@ def parse_airfoil(t: Table, blade: Blade):
     raise CaseError(key, f"must be an analytic polar table (got {show(v)})")
 
 
-def parse_coaxial(t: Table, names: set) -> dict:
-    raise CaseError("coaxial", "coaxial pairs are not supported yet (got a [coaxial] table)")
+@dataclass(frozen=True)
+class CoaxialCase:
+    """The [coaxial] table: which rotors pair up and how (coaxial.CoaxialOptions), with the required
+    thrust given either in newtons or as the pair's CT on the upper rotor's disk and tip speed."""
+
+    upper: str
+    lower: str
+    options: CoaxialOptions
+    total_CT: float | None = None
+
+
+def parse_coaxial(t: Table, names: set) -> CoaxialCase:
+    upper = t.string("upper")
+    lower = t.string("lower")
+    for key, name in (("upper", upper), ("lower", lower)):
+        if name not in names:
+            raise CaseError(t.key(key), f"names no [[rotor]] of this case (got {show(name)}; rotors: "
+                            f"{', '.join(sorted(names))})")
+    if upper == lower:
+        raise CaseError(t.key("lower"), f"must differ from upper (got {show(lower)} for both)")
+    if t.has("thrust_N") and t.has("total_CT"):
+        raise CaseError(t.key("total_CT"), "give either thrust_N or total_CT, not both")
+    r_c = t.number("wake_contraction_r_R", None, gt=0.5, le=1.0)
+    options = CoaxialOptions(
+        spacing=t.number("spacing_m", gt=0.0),
+        slipstream=t.string("slipstream", "annulus_mean", choices=SLIPSTREAM),
+        swirl=t.string("swirl", "angular_momentum", choices=SWIRL),
+        lower_on_upper=t.string("lower_on_upper", "radial", choices=LOWER_ON_UPPER),
+        r_c_R=r_c,
+        trim=t.string("trim", "none", choices=TRIMS),
+        trim_by=t.string("trim_by", "collective", choices=TRIM_BY),
+        thrust=t.number("thrust_N", None, gt=0.0),
+        tolerance=t.number("tolerance", 1e-10, ge=1e-14, le=1e-3),
+        max_iterations=t.integer("max_iterations", 200, ge=1, le=10000),
+        relaxation=t.number("relaxation", 1.0, gt=0.0, le=1.0),
+    )
+    total_CT = t.number("total_CT", None, gt=0.0, lt=0.1)
+    t.finish()
+    return CoaxialCase(upper=upper, lower=lower, options=options, total_CT=total_CT)

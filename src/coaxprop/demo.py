@@ -53,4 +53,40 @@ def run_demo(out_dir: str) -> dict:
                       "Harrington rotor 1 alone, hover")
     print(f"wrote {out_dir}/harrington_rotor1_single.json, harrington_rotor1_single_spanwise.png, "
           f"harrington_rotor1_single_ct_cp.png")
+    coax = run_coaxial_demo(out_dir, result)
+    return {"single": result, "coaxial": coax}
+
+
+def run_coaxial_demo(out_dir: str, single: dict) -> dict:
+    """Harrington rotor 1 as a coaxial pair, torque-balanced at CT = 0.004, beside the single rotor
+    at the same total thrust."""
+    from . import plots
+    from .api import solve_case_objects
+    from .cli import write_json
+
+    case = load_case(builtin_case_path("harrington_rotor1_coaxial.toml"))
+    solutions, coax, warnings = solve_case_objects(case)
+    result = case_result(solutions, warnings, coax)
+    c = result["coaxial"]
+    # the single rotor carrying the same total thrust alone, for comparison
+    single_case = load_case(builtin_case_path())
+    rotor = single_case.rotors[0]
+    from scipy.optimize import brentq
+
+    target = result["total"]["thrust_N"]
+    theta = brentq(lambda x: solve(rotor.replace(collective=x), single_case.flight, single_case.environment).thrust
+                   - target, 0.0, np.radians(25.0), xtol=1e-12)
+    alone = solve(rotor.replace(collective=theta), single_case.flight, single_case.environment)
+    q = single_case.environment.density * np.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 3
+    print()
+    print("coaxprop demo: Harrington rotor 1 coaxial pair in hover, torque-balanced at CT = 0.004 "
+          f"(spacing {c['spacing_R']:.3f} R)")
+    print(summary_table(result))
+    print(f"beside it, one rotor alone at the same thrust ({target:.5g} N): collective "
+          f"{np.degrees(theta):.2f} deg, power {alone.power:.5g} W (CP {alone.power / q:.4e}); the pair needs "
+          f"{result['total']['power_W']:.5g} W, {100 * (result['total']['power_W'] / alone.power - 1):+.1f} %")
+    write_json(result, os.path.join(out_dir, "harrington_rotor1_coaxial.json"))
+    plots.spanwise_loads(result, os.path.join(out_dir, "harrington_rotor1_coaxial_spanwise.png"),
+                         "Harrington rotor 1, coaxial pair, hover, CT = 0.004, torque-balanced")
+    print(f"wrote {out_dir}/harrington_rotor1_coaxial.json, harrington_rotor1_coaxial_spanwise.png")
     return result

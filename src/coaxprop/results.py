@@ -69,11 +69,33 @@ def signed_torque(s: RotorSolution) -> float:
     return s.torque if s.rotor.rotation == "ccw" else -s.torque
 
 
-def case_result(solutions: list[RotorSolution], warnings: list[str]) -> dict:
+def case_result(solutions: list[RotorSolution], warnings: list[str], coaxial=None) -> dict:
     rotors = {s.rotor.name: rotor_result(s) for s in solutions}
     total = {"thrust_N": sum(s.thrust for s in solutions), "power_W": sum(s.power for s in solutions),
              "net_torque_Nm": sum(signed_torque(s) for s in solutions)}
-    return {"converged": True, "rotors": rotors, "total": total, "warnings": warnings}
+    out = {"converged": True, "rotors": rotors, "total": total, "warnings": warnings}
+    if coaxial is not None:
+        out["coaxial"] = coaxial_result(coaxial)
+        total["CT"], total["CP"] = out["coaxial"]["CT"], out["coaxial"]["CP"]
+    return out
+
+
+def coaxial_result(c) -> dict:
+    """The CONTRACT.md coaxial block (r_c_R, iterations, eta_c) with the pair's metrics on one
+    disk, the coupling options and the outer iteration's history."""
+    from .coaxial import coaxial_metrics
+
+    o = c.options
+    return {"r_c_R": c.contraction.r_c_R, "iterations": c.iterations, **coaxial_metrics(c),
+            "upper": c.upper.rotor.name, "lower": c.lower.rotor.name,
+            "spacing_m": o.spacing, "spacing_R": o.spacing / c.upper.rotor.radius,
+            "wake_age_deg": math.degrees(c.contraction.psi_w),
+            "wake_offset_m": [float(x) for x in c.wake_offset],
+            "lower_mean_induced_m_s": c.lower_mean_induced,
+            "options": {"slipstream": o.slipstream, "swirl": o.swirl, "lower_on_upper": o.lower_on_upper,
+                        "wake_contraction": "given" if o.r_c_R is not None else "landgrebe",
+                        "trim": o.trim, "trim_by": o.trim_by, "thrust_N": o.thrust, "tolerance": o.tolerance},
+            "history": c.history}
 
 
 def summary_table(result: dict) -> str:
@@ -97,6 +119,13 @@ def summary_table(result: dict) -> str:
     t = result["total"]
     lines.append(f"total: thrust {t['thrust_N']:.6g} N, power {t['power_W']:.6g} W, "
                  f"net torque {t['net_torque_Nm']:.6g} N m (ccw positive)")
+    c = result.get("coaxial")
+    if c:
+        fm = "-" if c["FM_coaxial_interference"] is None else f"{c['FM_coaxial_interference']:.4f}"
+        eta = "-" if c["eta_c"] is None else f"{c['eta_c']:.4f}"
+        lines.append(f"coaxial: CT {c['CT']:.5e}, CP {c['CP']:.5e} (one disk), r_c {c['r_c_R']:.4f} R, "
+                     f"upper thrust share {c['thrust_share_upper']:.3f}, eta_c {eta}, "
+                     f"FM (Leishman-Ananthan, kappa_int {c['kappa_int']}) {fm}, {c['iterations']} iterations")
     for w in result.get("warnings", []):
         lines.append(f"warning: {w}")
     return "\n".join(lines)

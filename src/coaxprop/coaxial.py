@@ -1,0 +1,368 @@
+"""Coaxial pair: each rotor in the other's induced flow, iterated to a converged, trimmed state.
+
+METHOD.md section 5. The upper rotor u sits at z = 0, the lower rotor l a spacing z_ul downstream
+on the same axis. Each outer iteration:
+
+1. solve the upper rotor in the lower rotor's induced field (`lower_induction_field`);
+2. find the contracted radius r_c of its wake at the lower plane (wake.py, or given);
+3. solve the lower rotor with the upper slipstream on its inner part (`slipstream_field`), with a
+   double section at r_c;
+4. take the lower rotor's mean induced axial velocity U_lz0 for the next upper solve,
+and, folded into the same loop, one secant (Broyden) step of the trim variables (METHOD 5.5).
+Everything else is a function of r_c and U_lz0 (and the trim variables), so the loop stops when
+these change by less than the tolerance and the trim residuals vanish.
+
+Named options (defaults after METHOD.md, the reasons in docs/coaxial.md):
+- slipstream = "annulus_mean" (F w_u crosses to the lower rotor) | "blade" (w_u, the seed's);
+- swirl = "angular_momentum" (2 sqrt(A/A_c) times the disk swirl) | "seed" (A/A_c) | "none";
+- lower_on_upper = "radial" (vortex cylinder with its radial variation) | "on_axis" (the seed's
+  on-axis value over the whole disk) | "none";
+- r_c from Landgrebe, or given as wake_contraction_r_R.
+Oblique flight: the contracted wake is carried in the disk plane by the freestream's in-plane
+component for the wake age psi_w / Omega (a rigidly skewed wake); the lower rotor then sees the
+slipstream on an offset circle, and the double section at r_c applies only when the offset is 0.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Sequence
+
+import numpy as np
+
+from .errors import CaseError, ConvergenceError
+from .flow import Environment, FlightState, InflowField, Mount, freestream_in_rotor_axes
+from .metrics import ideal_induced_power_coefficient
+from .rotor import Rotor
+from .solver import RotorSolution, solve
+from .wake import Contraction, landgrebe_contraction, landgrebe_wake_age, vortex_cylinder_axial
+
+SLIPSTREAM = ("annulus_mean", "blade")
+SWIRL = ("angular_momentum", "seed", "none")
+LOWER_ON_UPPER = ("radial", "on_axis", "none")
+TRIMS = ("none", "torque")
+TRIM_BY = ("collective", "rpm")
+KAPPA_INT = {"torque": 1.2657, "none": 1.2808}  # Leishman & Ananthan's interference factors
+
+
+@dataclass(frozen=True)
+class CoaxialOptions:
+    """How the pair is coupled and trimmed (module docstring; docs/coaxial.md)."""
+
+    spacing: float  # axial distance between the rotor planes [m]
+    slipstream: str = "annulus_mean"
+    swirl: str = "angular_momentum"
+    lower_on_upper: str = "radial"
+    r_c_R: float | None = None  # contracted wake radius over the upper radius, or None: Landgrebe
+    trim: str = "none"  # "none" | "torque"
+    trim_by: str = "collective"  # "collective" | "rpm"
+    thrust: float | None = None  # required total thrust [N] (trims both rotors), or None
+    tolerance: float = 1e-10
+    max_iterations: int = 200
+    relaxation: float = 1.0
+
+
+@dataclass(frozen=True)
+class CoaxialSolution:
+    """A converged coaxial pair: both rotor solutions, the coupling state, the history."""
+
+    upper: RotorSolution
+    lower: RotorSolution
+    options: CoaxialOptions
+    contraction: Contraction
+    wake_offset: np.ndarray  # in-plane offset of the contracted wake at the lower plane [m]
+    lower_mean_induced: float  # U_lz0 [m/s]
+    iterations: int
+    history: dict
+
+
+def rotor_twist_rate_deg(rotor: Rotor) -> float:
+    """Linear twist theta_tw [deg per R]: (beta_tip - beta_hub) / (r_tip - r_hub) over the blade."""
+    b = rotor.blade
+    return math.degrees(b.twist[-1] - b.twist[0]) / (b.r_R[-1] - b.r_R[0])
+
+
+def annulus_induced(s: RotorSolution, slipstream: str = "annulus_mean"):
+    """Azimuth-mean induced axial and swirl velocities at the rotor's sections [m/s]:
+    F w cos(phi), F w sin(phi) (annulus mean) or w cos(phi), w sin(phi) (blade value)."""
+    el = s.elements
+    scale = el.F if slipstream == "annulus_mean" else 1.0
+    return (scale * el.w * np.cos(el.phi)).mean(axis=0), (scale * el.w * np.sin(el.phi)).mean(axis=0)
+
+
+def mean_induced_axial(s: RotorSolution) -> float:
+    """U_lz0: area-weighted mean over the bladed disk of the annulus-mean induced axial velocity
+    F w cos(phi) [m/s] (the rotor's own induction only)."""
+    wz, _ = annulus_induced(s, "annulus_mean")
+    r = s.blade.r
+    return float(np.trapezoid(wz * r, r) / np.trapezoid(r, r))
+
+
+def wake_contraction(upper: RotorSolution, options: CoaxialOptions) -> Contraction:
+    """r_c / R_u at the lower plane and the wake age psi_w (Landgrebe, wake.py)."""
+    rotor = upper.rotor
+    R, omega = rotor.radius, rotor.omega
+    CT = upper.thrust / (upper.environment.density * math.pi * R**2 * (omega * R) ** 2)
+    if not CT > 0.0:
+        raise CaseError(f"rotor.{rotor.name}", f"the upper rotor of a coaxial pair must produce thrust for "
+                        f"the prescribed wake model (got CT = {CT:.3g})")
+    climb = float(upper.freestream[2]) / (omega * R)
+    psi_w = landgrebe_wake_age(CT, rotor.blade.solidity(), rotor_twist_rate_deg(rotor), rotor.blade.blades,
+                               options.spacing / R, climb)
+    if not math.isfinite(psi_w):
+        raise CaseError("coaxial.spacing_m", f"the upper rotor's wake does not reach the lower rotor in this "
+                        f"state (descent rate too high for the prescribed wake; got spacing {options.spacing:g} m)")
+    r_c = options.r_c_R if options.r_c_R is not None else landgrebe_contraction(CT, psi_w)
+    return Contraction(r_c_R=r_c, psi_w=psi_w)
+
+
+def slipstream_field(upper: RotorSolution, lower: Rotor, contraction: Contraction, options: CoaxialOptions,
+                     offset=np.zeros(2)) -> InflowField:
+    """The upper slipstream on the lower rotor (METHOD 5.3, the seed's eqs. 21, 22).
+
+    Inside the contracted wake (distance rho <= r_c from its centre), an element maps to the upper
+    radius r_u = rho R_u / r_c and receives U_z_add = (U_z + w_uz(r_u)) A / A_c - U_z (continuity of
+    the total axial velocity; w_uz A / A_c in hover) and the swirl k w_ut(r_u) about the wake centre,
+    k = 2 sqrt(A / A_c) (angular momentum) or A / A_c (seed), projected on the element's tangential
+    direction: it adds to the relative speed of a counter-rotating lower rotor and subtracts from
+    a co-rotating one. Outside: nothing.
+    """
+    Ru = upper.rotor.radius
+    r_c = contraction.r_c_R * Ru
+    area_ratio = (Ru / r_c) ** 2
+    k_swirl = {"angular_momentum": 2.0 * math.sqrt(area_ratio), "seed": area_ratio, "none": 0.0}[options.swirl]
+    wz, wt = annulus_induced(upper, options.slipstream)
+    r_u, uz_free = upper.blade.r, float(upper.freestream[2])
+    s_u, s_l = upper.rotor.rotation_sign, lower.rotation_sign
+    dx, dy = float(offset[0]), float(offset[1])
+
+    def field(r, psi):
+        x, y = r * np.cos(psi) - dx, s_l * r * np.sin(psi) - dy
+        rho = np.hypot(x, y)
+        inside = rho <= r_c
+        mapped = rho * (Ru / r_c)
+        wz_at = np.interp(mapped, r_u, wz, left=0.0, right=0.0)
+        wt_at = np.interp(mapped, r_u, wt, left=0.0, right=0.0)
+        uz = np.where(inside, (uz_free + wz_at) * area_ratio - uz_free, 0.0)
+        v = np.where(inside, k_swirl * wt_at, 0.0)
+        # swirl along s_u z x rho_hat, projected: U_theta = -V . e_t, U_r = V . e_r
+        inv = 1.0 / np.maximum(rho, 1e-300)
+        vx, vy = -s_u * v * y * inv, s_u * v * x * inv
+        c, s = np.cos(psi), np.sin(psi)
+        ut = -(vx * -s + vy * s_l * c)
+        ur = vx * c + vy * s_l * s
+        return uz, ut, ur
+
+    centred = dx == 0.0 and dy == 0.0
+    jumps = (r_c,) if centred and r_c < lower.radius else ()
+    return InflowField(field, jumps)
+
+
+def lower_induction_field(mean_induced: float, lower_radius: float, options: CoaxialOptions) -> InflowField:
+    """The lower rotor's induced axial velocity at the upper rotor (METHOD 5.4, the seed's eq. 19):
+    its wake as a semi-infinite vortex cylinder, U_uzadd = U_lz0 g(r / R_l, z_ul / R_l), with the
+    radial variation of g (radial) or its on-axis value 1 - z/sqrt(1 + z^2) everywhere (on_axis)."""
+    h = options.spacing / lower_radius
+    if options.lower_on_upper == "none" or mean_induced == 0.0:
+        return InflowField(lambda r, psi: (0.0, 0.0, 0.0))
+    if options.lower_on_upper == "on_axis":
+        value = mean_induced * float(vortex_cylinder_axial(0.0, h))
+        return InflowField(lambda r, psi: (value, 0.0, 0.0))
+    return InflowField(lambda r, psi: (mean_induced * vortex_cylinder_axial(r / lower_radius, h), 0.0, 0.0))
+
+
+def wake_offset(upper: RotorSolution, contraction: Contraction) -> np.ndarray:
+    """In-plane displacement of the contracted wake at the lower plane [m]: the freestream's
+    in-plane component times the wake age psi_w / Omega (rotor axes x_r, y_r)."""
+    return np.asarray(upper.freestream[:2]) * contraction.psi_w / upper.rotor.omega
+
+
+class _Trim:
+    """Trim variables folded into the outer iteration: a Broyden (secant) step per iteration."""
+
+    def __init__(self, upper: Rotor, lower: Rotor, options: CoaxialOptions, state, env):
+        self.options = options
+        self.by_rpm = options.trim_by == "rpm"
+        self.active = options.trim == "torque" or options.thrust is not None
+        if options.trim == "torque" and upper.rotation == lower.rotation:
+            raise CaseError("coaxial.trim", "torque balance needs counter-rotating rotors (got both "
+                            f"{upper.rotation!r})")
+        # which variables move: the lower's for torque alone, both for thrust (with or without torque)
+        self.moving = ["lower"] if options.thrust is None else ["upper", "lower"]
+        if options.thrust is not None and options.trim != "torque":
+            self.moving = ["upper", "lower"]  # equal change of both to reach the thrust
+        self.jacobian = None
+        self.last = None
+        self.stuck = 0
+        if self.active:
+            self.jacobian = self._initial_jacobian(upper, lower, state, env)
+
+    def values(self, upper: Rotor, lower: Rotor) -> np.ndarray:
+        get = (lambda r: r.rpm) if self.by_rpm else (lambda r: r.collective)
+        return np.array([get(upper if m == "upper" else lower) for m in self.moving])
+
+    def apply(self, upper: Rotor, lower: Rotor, x) -> tuple[Rotor, Rotor]:
+        for m, v in zip(self.moving, x):
+            change = {"rpm": float(v)} if self.by_rpm else {"collective": float(v)}
+            if m == "upper":
+                upper = upper.replace(**change)
+            else:
+                lower = lower.replace(**change)
+        return upper, lower
+
+    def residuals(self, su: RotorSolution, sl: RotorSolution) -> np.ndarray:
+        g = []
+        o = self.options
+        if o.trim == "torque":
+            g.append(su.torque - sl.torque)
+        if o.thrust is not None:
+            g.append(su.thrust + sl.thrust - o.thrust)
+        if o.thrust is not None and o.trim != "torque":
+            g.append(0.0)  # second variable: keep the collectives' (or rpms') difference
+        return np.array(g)
+
+    def scale(self, su: RotorSolution, sl: RotorSolution) -> np.ndarray:
+        o = self.options
+        s = []
+        if o.trim == "torque":
+            s.append(max(abs(su.torque), abs(sl.torque)))
+        if o.thrust is not None:
+            s.append(abs(o.thrust))
+        if o.thrust is not None and o.trim != "torque":
+            s.append(1.0)
+        return np.array(s)
+
+    def _sensitivities(self, rotor: Rotor, state, env):
+        """d(thrust)/dx and d(torque)/dx of the rotor alone (x: collective [rad] or rpm)."""
+        h = 0.1 * rotor.rpm * 1e-2 if self.by_rpm else math.radians(0.25)
+        a = solve(rotor, state, env)
+        b = solve(rotor.replace(**({"rpm": rotor.rpm + h} if self.by_rpm else {"collective": rotor.collective + h})),
+                  state, env)
+        return (b.thrust - a.thrust) / h, (b.torque - a.torque) / h
+
+    def _initial_jacobian(self, upper, lower, state, env):
+        dTu, dQu = self._sensitivities(upper, state, env)
+        dTl, dQl = self._sensitivities(lower, state, env)
+        o = self.options
+        rows = []
+        if o.trim == "torque":
+            rows.append({"upper": dQu, "lower": -dQl})
+        if o.thrust is not None:
+            rows.append({"upper": dTu, "lower": dTl})
+        if o.thrust is not None and o.trim != "torque":
+            rows.append({"upper": 1.0, "lower": -1.0})
+        return np.array([[row[m] for m in self.moving] for row in rows])
+
+    def step(self, x, g):
+        """The next trim variables from the residuals g at x (Broyden's update of the Jacobian)."""
+        if self.last is not None:
+            dx, dg = x - self.last[0], g - self.last[1]
+            if np.dot(dx, dx) > 0.0:
+                self.jacobian = self.jacobian + np.outer(dg - self.jacobian @ dx, dx) / np.dot(dx, dx)
+        self.last = (x.copy(), g.copy())
+        try:
+            dx = -np.linalg.solve(self.jacobian, g)
+        except np.linalg.LinAlgError:
+            raise ConvergenceError("coaxial trim: singular sensitivity matrix (the trim variables do not "
+                                   "change the residuals)") from None
+        limit = np.full(dx.shape, 0.3 * x.mean() if self.by_rpm else math.radians(5.0))
+        return x + np.clip(dx, -np.abs(limit), np.abs(limit))
+
+    def bounded(self, x):
+        if self.by_rpm:
+            return np.clip(x, 1.0, 1e6)
+        return np.clip(x, math.radians(-30.0), math.radians(60.0))
+
+
+def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: FlightState = FlightState(),
+                  environment: Environment = Environment(), extra_fields: Sequence[InflowField] = ()) -> CoaxialSolution:
+    """Solve the coupled, optionally trimmed pair (module docstring).
+
+    Raises ConvergenceError (saying how far it got) when the outer iteration does not converge,
+    and CaseError for a trim that cannot be reached or a state the wake model cannot represent.
+    """
+    lower = place_lower(upper, lower, options.spacing)
+    trim = _Trim(upper, lower, options, state, environment)
+    U_lz0, r_c = 0.0, None
+    history = {k: [] for k in ("r_c_R", "U_uzadd_m_s", "upper_thrust_N", "lower_thrust_N", "upper_torque_Nm",
+                               "lower_torque_Nm", "upper_collective_deg", "lower_collective_deg",
+                               "upper_rpm", "lower_rpm")}
+    for it in range(1, options.max_iterations + 1):
+        up_field = lower_induction_field(U_lz0, lower.radius, options)
+        su = solve(upper, state, environment, [up_field, *extra_fields])
+        con = wake_contraction(su, options)
+        offset = wake_offset(su, con)
+        sl = solve(lower, state, environment, [slipstream_field(su, lower, con, options, offset), *extra_fields])
+        U_new = mean_induced_axial(sl)
+        h = history
+        h["r_c_R"].append(con.r_c_R), h["U_uzadd_m_s"].append(float(np.ravel(up_field(np.zeros(1), np.zeros(1))[0])[0]))
+        h["upper_thrust_N"].append(su.thrust), h["lower_thrust_N"].append(sl.thrust)
+        h["upper_torque_Nm"].append(su.torque), h["lower_torque_Nm"].append(sl.torque)
+        h["upper_collective_deg"].append(math.degrees(upper.collective))
+        h["lower_collective_deg"].append(math.degrees(lower.collective))
+        h["upper_rpm"].append(upper.rpm), h["lower_rpm"].append(lower.rpm)
+        tip_speed = lower.omega * lower.radius
+        coupled = (r_c is not None and abs(con.r_c_R - r_c) < options.tolerance
+                   and abs(U_new - U_lz0) < options.tolerance * tip_speed)
+        trimmed = True
+        if trim.active:
+            g = trim.residuals(su, sl)
+            trimmed = bool(np.all(np.abs(g) <= 1e-9 * trim.scale(su, sl)))
+        if coupled and trimmed:
+            return CoaxialSolution(upper=su, lower=sl, options=options, contraction=con, wake_offset=offset,
+                                   lower_mean_induced=U_new, iterations=it, history=history)
+        r_c = con.r_c_R
+        U_lz0 = U_lz0 + options.relaxation * (U_new - U_lz0)
+        if trim.active and not trimmed:
+            x = trim.values(upper, lower)
+            x_new = trim.step(x, g)
+            x_b = trim.bounded(x_new)
+            trim.stuck = trim.stuck + 1 if np.any(x_b != x_new) else 0
+            if trim.stuck >= 8:
+                what = "thrust_N" if options.thrust is not None else "trim"
+                raise CaseError(f"coaxial.{what}", "the trim cannot be reached: the trim variables run to "
+                                f"their limits ({', '.join(f'{m} {v:.4g}' for m, v in zip(trim.moving, np.degrees(x_b) if not trim.by_rpm else x_b))}"
+                                f"{' deg' if not trim.by_rpm else ' rpm'}; got thrust {su.thrust + sl.thrust:.5g} N, "
+                                f"torques {su.torque:.5g} / {sl.torque:.5g} N m)")
+            upper, lower = trim.apply(upper, lower, x_b)
+    raise ConvergenceError(
+        f"coaxial iteration did not converge in {options.max_iterations} iterations: last change in r_c/R "
+        f"{abs(history['r_c_R'][-1] - history['r_c_R'][-2]) if len(history['r_c_R']) > 1 else float('nan'):.3g}, "
+        f"in U_lz0 {abs(U_new - U_lz0):.3g} m/s; torques {history['upper_torque_Nm'][-1]:.6g} / "
+        f"{history['lower_torque_Nm'][-1]:.6g} N m, thrust {history['upper_thrust_N'][-1] + history['lower_thrust_N'][-1]:.6g} N")
+
+
+def place_lower(upper: Rotor, lower: Rotor, spacing: float) -> Rotor:
+    """The lower rotor mounted on the upper rotor's axis, `spacing` downstream."""
+    axis = np.asarray(upper.mount.axis, float)
+    axis = axis / np.linalg.norm(axis)
+    return lower.replace(mount=Mount(position=np.asarray(upper.mount.position, float) + spacing * axis, axis=axis))
+
+
+def coaxial_metrics(c: CoaxialSolution) -> dict:
+    """Coefficients of the pair on ONE disk area and tip speed (the upper's, as Harrington and
+    Leishman normalise) and the efficiency metrics (METHOD 5):
+
+    eta_c = (CT lambda + CP_u,ideal + CP_l,ideal) / (CT lambda + CP_u + CP_l)   (Leishman & Ananthan),
+    FM_coaxial = kappa_int (CT_u^1.5 + CT_l^1.5) / (sqrt(2) CP),  kappa_int = 1.2657 torque-balanced,
+    1.2808 otherwise (Leishman & Ananthan's interference-corrected coaxial figure of merit).
+    eta_c compares the pair with two isolated ideal rotors (each its own disk); it is not a
+    single rotor's FM.
+    """
+    u = c.upper
+    R, omega, rho = u.rotor.radius, u.rotor.omega, u.environment.density
+    q = rho * math.pi * R**2 * (omega * R) ** 2
+    CT_u, CT_l = u.thrust / q, c.lower.thrust / q
+    CP_u, CP_l = u.power / (q * omega * R), c.lower.power / (q * omega * R)
+    CT, CP = CT_u + CT_l, CP_u + CP_l
+    lam = max(float(u.freestream[2]), 0.0) / (omega * R)
+    ideal = ideal_induced_power_coefficient(CT_u, lam) + ideal_induced_power_coefficient(CT_l, lam)
+    eta_c = (CT * lam + ideal) / (CT * lam + CP) if CP > 0.0 else None
+    hover = float(np.linalg.norm(u.freestream)) == 0.0
+    kappa = KAPPA_INT["torque" if c.options.trim == "torque" else "none"]
+    fm = (kappa * (max(CT_u, 0.0) ** 1.5 + max(CT_l, 0.0) ** 1.5) / (math.sqrt(2.0) * CP)
+          if hover and CP > 0.0 and CT_u > 0 and CT_l > 0 else None)
+    fm_one_disk = CT**1.5 / (math.sqrt(2.0) * CP) if hover and CP > 0.0 and CT > 0.0 else None
+    return {"CT": CT, "CP": CP, "CT_upper": CT_u, "CT_lower": CT_l, "CP_upper": CP_u, "CP_lower": CP_l,
+            "thrust_share_upper": u.thrust / (u.thrust + c.lower.thrust),
+            "eta_c": eta_c, "FM_coaxial_interference": fm, "kappa_int": kappa, "FM_one_disk": fm_one_disk}
