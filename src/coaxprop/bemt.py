@@ -198,37 +198,37 @@ def first_guess(p: Sections, phi0, cl0, V0):
     return d
 
 
-def narrowed_brackets(f, p: Sections, lower, upper, phi0, cl0, V0):
-    """Brackets narrowed around the first guess: f is evaluated at phi0 + 0.7 d and phi0 + 1.4 d
-    (inside the full bracket) and the sub-interval where f changes sign is kept. Always a valid
-    bracket, since f(phi0) = -(B c cl0 / 2) |V0| and f at the full bracket's far end have
-    opposite signs. Returns (a, b, f(a), f(b)); f at the far end is evaluated only where used."""
+def narrowed_brackets(f, p: Sections, lower, upper, phi0, cl0, V0, phi_guess=None):
+    """Brackets narrowed around a first guess phi0 + d: f is evaluated at phi0 + m d for a few
+    factors m (0.7 and 1.4 about the closed-form guess, and 0.99, 0.9999, 1.0001 and 1.01 about a
+    given guess, e.g. the previous solution in a coupled iteration), clipped inside the full
+    bracket, and the sub-interval where f changes sign is kept. Always a valid bracket, since
+    f(phi0) = -(B c cl0 / 2) |V0| and f at the full bracket's far end have opposite signs (f < 0
+    at the lower end in both cases: at phi0 for positive loading, at phi0 - pi/2, where
+    w = -|V0|, for negative loading). Returns (a, b, f(a), f(b)); f at the far end is evaluated
+    only where it is used."""
     d = first_guess(p, phi0, cl0, V0)
-    g1 = np.clip(phi0 + 0.7 * d, lower, upper)
-    g2 = np.clip(phi0 + 1.4 * d, lower, upper)
-    near, far = np.minimum(g1, g2), np.maximum(g1, g2)
-    n = near.size
-    fboth = f(np.concatenate([near, far]), np.tile(np.arange(n), 2))
-    fn, ff = fboth[:n], fboth[n:]
+    pts = phi0 + np.multiply.outer((0.7, 1.4), d)
+    if phi_guess is not None:
+        pts = np.vstack([pts, phi0 + np.multiply.outer((0.99, 0.9999, 1.0001, 1.01), phi_guess - phi0)])
+    pts = np.sort(np.clip(pts, lower, upper), axis=0)
+    k, n = pts.shape
+    fp = f(pts.ravel(), np.tile(np.arange(n), k)).reshape(k, n)
     f0 = -0.5 * p.blades * p.chord * cl0 * V0  # f(phi0): w = 0, W = |V0|
     positive = cl0 >= 0.0
     fl = np.where(positive, f0, np.nan)  # the far end's value, filled in below where needed
     fu = np.where(positive, np.nan, f0)
-    # f < 0 at the lower end in both cases: f(phi0) < 0 for positive loading, and at
-    # phi0 - pi/2 (w = -|V0|) for negative loading
-    in_low = fn >= 0.0
-    in_mid = ~in_low & (ff >= 0.0)
-    in_high = ~in_low & ~in_mid
-    need_l, need_u = in_low & ~positive, in_high & positive
+    nonneg = fp >= 0.0
+    j = np.where(nonneg.any(axis=0), np.argmax(nonneg, axis=0), k)  # first point with f >= 0
+    cols = np.arange(n)
+    need_l, need_u = (j == 0) & ~positive, (j == k) & positive
     for need, ends, values in ((need_l, lower, fl), (need_u, upper, fu)):
         i = np.flatnonzero(need)
         if i.size:
             values[i] = f(ends[i], i)
-    a = np.where(in_low, lower, np.where(in_mid, near, far))
-    b = np.where(in_low, near, np.where(in_mid, far, upper))
-    fa = np.where(in_low, fl, np.where(in_mid, fn, ff))
-    fb = np.where(in_low, fn, np.where(in_mid, ff, fu))
-    return a, b, fa, fb
+    ext = np.vstack([lower, pts, upper])  # points with the ends: bracket [ext[j], ext[j + 1]]
+    fext = np.vstack([fl, fp, fu])
+    return ext[j, cols], ext[j + 1, cols], fext[j, cols], fext[j + 1, cols]
 
 
 COMPACT_ABOVE = 2048  # element count above which converged elements leave the working set
@@ -239,20 +239,23 @@ def chandrupatla(f, a, b, fa, fb, xtol=1e-12, maxiter=100):
 
     f(x, idx) evaluates the function of the elements idx (an index array, or None for all).
     Returns (root, converged). Inverse quadratic interpolation where it is safe, bisection
-    otherwise (Chandrupatla 1997; the form of Scherer, Computational Physics, 2010). Elements
-    that have converged leave the working set, so the slowest few do not cost a full sweep.
+    otherwise (Chandrupatla 1997; the form of Scherer, Computational Physics, 2010). In large
+    problems converged elements leave the working set, so the slowest few do not cost a full
+    sweep; small ones (where NumPy's call overhead dominates) iterate every element, each keeping
+    its first converged root. Call with floating-point errors silenced (np.errstate).
     """
     root = np.where(np.abs(fa) < np.abs(fb), a, b)
     converged = (fa == 0.0) | (fb == 0.0)
-    idx = np.flatnonzero(~converged)
-    a, b, fa, fb = a[idx], b[idx], fa[idx], fb[idx]
-    c, fc = b, fb
-    t = np.full(idx.size, 0.5)
-    tol = 4.0 * np.finfo(float).eps * np.abs(root[idx]) + xtol
-    full = idx.size == root.size
     compact = root.size > COMPACT_ABOVE
+    idx = np.flatnonzero(~converged) if compact else None
+    if compact:
+        a, b, fa, fb = a[idx], b[idx], fa[idx], fb[idx]
+    c, fc = b, fb
+    t = 0.5
+    tol = 4.0 * np.finfo(float).eps * np.abs(a) + xtol
+    full = True if idx is None else idx.size == root.size
     for _ in range(maxiter):
-        if idx.size == 0:
+        if compact and idx.size == 0:
             break
         xt = a + t * (b - a)
         ft = f(xt, None if full else idx)
@@ -263,7 +266,12 @@ def chandrupatla(f, a, b, fa, fb, xtol=1e-12, maxiter=100):
         xm = np.where(np.abs(fa) < np.abs(fb), a, b)
         tlim = tol / np.abs(b - c)
         done = (tlim > 0.5) | (fa == 0.0)
-        if compact and done.any():
+        if not compact:
+            root = np.where(done & ~converged, xm, root)
+            converged |= done
+            if converged.all():
+                break
+        elif done.any():
             root[idx[done]] = xm[done]
             converged[idx[done]] = True
             keep = ~done
@@ -271,19 +279,11 @@ def chandrupatla(f, a, b, fa, fb, xtol=1e-12, maxiter=100):
             full = False
             if idx.size == 0:
                 break
-        elif not compact:  # small problems: every element iterates, each keeps its first root
-            new = done & ~converged[idx]
-            root[idx[new]] = xm[new]
-            converged[idx[new]] = True
-            if converged[idx].all():
-                break
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xi = (a - b) / (c - b)
-            ph = (fa - fb) / (fc - fb)
-            iqi = (ph * ph < xi) & ((1.0 - ph) ** 2 < 1.0 - xi)
-            r_ab, r_ac = fa / (fb - fa), fa / (fc - fa)
-            t_iqi = r_ab * fc / (fb - fc) + (c - a) / (b - a) * r_ac * fb / (fc - fb)
-        t = np.clip(np.where(iqi, t_iqi, 0.5), tlim, 1.0 - tlim)
+        xi = (a - b) / (c - b)
+        ph = (fa - fb) / (fc - fb)
+        iqi = (ph * ph < xi) & ((1.0 - ph) ** 2 < 1.0 - xi)
+        t_iqi = fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb)
+        t = np.minimum(np.maximum(np.where(iqi, t_iqi, 0.5), tlim), 1.0 - tlim)
     return root, converged
 
 
@@ -316,28 +316,33 @@ CHUNK = 16384  # elements solved together: large enough to amortise NumPy's call
                # one pass over 500,000 elements)
 
 
-def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100) -> SectionSolution:
+def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100, phi_guess=None) -> SectionSolution:
     """Solve every element's residual by its bracketed root and compute the loads there:
 
     dT/dr = B (rho/2) W^2 c (cl cos(phi) - cd sin(phi)),
     dQ/dr = B (rho/2) W^2 c (cl sin(phi) + cd cos(phi)) r.
 
     p.polar is the blade's polar, unbound (see bind_polar). Arrays broadcast to the elements'
-    shape (..., n_azimuth, n_radius); the solution has that shape.
+    shape (..., n_azimuth, n_radius); the solution has that shape. phi_guess (that shape, or
+    None) narrows the first bracket; it never changes the root.
     """
     shape = np.broadcast_shapes(*(np.shape(x) for x in (p.r, p.chord, p.pitch, p.ux, p.ut)))
     fp = flatten(p)
     n = fp.r.size
+    guess = None
+    if phi_guess is not None and np.shape(phi_guess) == shape:
+        guess = np.ravel(phi_guess)
     if n <= CHUNK:
-        out = _solve_flat(fp, p.polar, xtol, maxiter)
+        out = _solve_flat(fp, p.polar, xtol, maxiter, guess)
     else:
-        parts = [_solve_flat(subset(fp, p.polar, slice(i, i + CHUNK)), p.polar, xtol, maxiter)
+        parts = [_solve_flat(subset(fp, p.polar, slice(i, i + CHUNK)), p.polar, xtol, maxiter,
+                             None if guess is None else guess[i:i + CHUNK])
                  for i in range(0, n, CHUNK)]
         out = {k: np.concatenate([part[k] for part in parts]) for k in parts[0]}
     return SectionSolution(**{name: np.reshape(v, shape) for name, v in out.items()})
 
 
-def _solve_flat(fp: Sections, polar, xtol, maxiter) -> dict:
+def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None) -> dict:
     """solve_sections on a flat problem whose polar is bound (polar: the unbound one)."""
     k = loss_exponents(fp)
 
@@ -348,7 +353,7 @@ def _solve_flat(fp: Sections, polar, xtol, maxiter) -> dict:
 
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         lower, upper, phi0, cl0, V0 = brackets(fp)
-        a, b, fa, fb = narrowed_brackets(f, fp, lower, upper, phi0, cl0, V0)
+        a, b, fa, fb = narrowed_brackets(f, fp, lower, upper, phi0, cl0, V0, phi_guess)
         bracketed = (np.sign(fa) * np.sign(fb) <= 0.0) & np.isfinite(fa) & np.isfinite(fb)
         phi, ok = chandrupatla(f, a, b, fa, fb, xtol=xtol, maxiter=maxiter)
         W, w, alpha, cl, cd, F, q, band, reynolds, mach = _state(phi, fp, k)

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .coaxial import LOWER_ON_UPPER, SLIPSTREAM, SWIRL, TRIM_BY, TRIMS, CoaxialOptions
+from .coaxial import ACCELERATION, LOWER_ON_UPPER, SLIPSTREAM, SWIRL, TRIM_BY, TRIMS, CoaxialOptions
 from .errors import CaseError
 from .flow import Environment, FlightState, Mount, tilt_axis
 from .formats.geometry_files import read_geometry_file
@@ -285,6 +285,7 @@ def parse_coaxial(t: Table, names: set) -> CoaxialCase:
         tolerance=t.number("tolerance", 1e-10, ge=1e-14, le=1e-3),
         max_iterations=t.integer("max_iterations", 200, ge=1, le=10000),
         relaxation=t.number("relaxation", 1.0, gt=0.0, le=1.0),
+        acceleration=t.string("acceleration", "broyden", choices=ACCELERATION),
     )
     total_CT = t.number("total_CT", None, gt=0.0, lt=0.1)
     t.finish()

@@ -42,6 +42,7 @@ SWIRL = ("angular_momentum", "seed", "none")
 LOWER_ON_UPPER = ("radial", "on_axis", "none")
 TRIMS = ("none", "torque")
 TRIM_BY = ("collective", "rpm")
+ACCELERATION = ("broyden", "none")
 KAPPA_INT = {"torque": 1.2657, "none": 1.2808}  # Leishman & Ananthan's interference factors
 
 
@@ -59,7 +60,8 @@ class CoaxialOptions:
     thrust: float | None = None  # required total thrust [N] (trims both rotors), or None
     tolerance: float = 1e-10
     max_iterations: int = 200
-    relaxation: float = 1.0
+    relaxation: float = 1.0  # under-relaxation of U_lz0 (acceleration = "none" only)
+    acceleration: str = "broyden"  # "broyden" | "none"
 
 
 @dataclass(frozen=True)
@@ -155,7 +157,7 @@ def slipstream_field(upper: RotorSolution, lower: Rotor, contraction: Contractio
 
     centred = dx == 0.0 and dy == 0.0
     jumps = (r_c,) if centred and r_c < lower.radius else ()
-    return InflowField(field, jumps)
+    return InflowField(field, jumps, axisymmetric=centred)
 
 
 def lower_induction_field(mean_induced: float, lower_radius: float, options: CoaxialOptions) -> InflowField:
@@ -164,11 +166,27 @@ def lower_induction_field(mean_induced: float, lower_radius: float, options: Coa
     radial variation of g (radial) or its on-axis value 1 - z/sqrt(1 + z^2) everywhere (on_axis)."""
     h = options.spacing / lower_radius
     if options.lower_on_upper == "none" or mean_induced == 0.0:
-        return InflowField(lambda r, psi: (0.0, 0.0, 0.0))
+        return InflowField(lambda r, psi: (0.0, 0.0, 0.0), axisymmetric=True)
     if options.lower_on_upper == "on_axis":
         value = mean_induced * float(vortex_cylinder_axial(0.0, h))
-        return InflowField(lambda r, psi: (value, 0.0, 0.0))
-    return InflowField(lambda r, psi: (mean_induced * vortex_cylinder_axial(r / lower_radius, h), 0.0, 0.0))
+        return InflowField(lambda r, psi: (value, 0.0, 0.0), axisymmetric=True)
+    return InflowField(lambda r, psi: (mean_induced * _cylinder_shape(r / lower_radius, h), 0.0, 0.0),
+                       axisymmetric=True)
+
+
+_shape_cache: dict = {}
+
+
+def _cylinder_shape(r_R, h):
+    """vortex_cylinder_axial, remembered for the last few radius arrays (the outer iteration asks
+    for the same radii every pass)."""
+    r_R = np.asarray(r_R, dtype=float)
+    key = (r_R.shape, r_R.tobytes(), float(h))
+    if key not in _shape_cache:
+        if len(_shape_cache) > 64:
+            _shape_cache.clear()
+        _shape_cache[key] = vortex_cylinder_axial(r_R, h)
+    return _shape_cache[key]
 
 
 def wake_offset(upper: RotorSolution, contraction: Contraction) -> np.ndarray:
@@ -194,8 +212,6 @@ class _Trim:
         self.jacobian = None
         self.last = None
         self.stuck = 0
-        if self.active:
-            self.jacobian = self._initial_jacobian(upper, lower, state, env)
 
     def values(self, upper: Rotor, lower: Rotor) -> np.ndarray:
         get = (lambda r: r.rpm) if self.by_rpm else (lambda r: r.collective)
@@ -232,17 +248,22 @@ class _Trim:
             s.append(1.0)
         return np.array(s)
 
-    def _sensitivities(self, rotor: Rotor, state, env):
-        """d(thrust)/dx and d(torque)/dx of the rotor alone (x: collective [rad] or rpm)."""
-        h = 0.1 * rotor.rpm * 1e-2 if self.by_rpm else math.radians(0.25)
-        a = solve(rotor, state, env)
-        b = solve(rotor.replace(**({"rpm": rotor.rpm + h} if self.by_rpm else {"collective": rotor.collective + h})),
-                  state, env)
-        return (b.thrust - a.thrust) / h, (b.torque - a.torque) / h
+    def _sensitivities(self, rotor: Rotor, base: RotorSolution, fields, state, env):
+        """d(thrust)/dx and d(torque)/dx of one rotor in the inflow of the first pass (x:
+        collective [rad] or rpm), by a forward difference from that pass's solution."""
+        if rotor.name not in self.moving_names:
+            return 0.0, 0.0
+        h = 1e-3 * rotor.rpm if self.by_rpm else math.radians(0.25)
+        change = {"rpm": rotor.rpm + h} if self.by_rpm else {"collective": rotor.collective + h}
+        b = solve(rotor.replace(**change), state, env, fields, guess=base)
+        return (b.thrust - base.thrust) / h, (b.torque - base.torque) / h
 
-    def _initial_jacobian(self, upper, lower, state, env):
-        dTu, dQu = self._sensitivities(upper, state, env)
-        dTl, dQl = self._sensitivities(lower, state, env)
+    def initialise(self, upper, lower, su, sl, upper_fields, lower_fields, state, env):
+        """The Jacobian of the trim residuals from the first pass: each moving rotor's own
+        sensitivities (the cross-coupling through the wake is left to Broyden's updates)."""
+        self.moving_names = {upper.name if m == "upper" else lower.name for m in self.moving}
+        dTu, dQu = self._sensitivities(upper, su, upper_fields, state, env)
+        dTl, dQl = self._sensitivities(lower, sl, lower_fields, state, env)
         o = self.options
         rows = []
         if o.trim == "torque":
@@ -251,7 +272,7 @@ class _Trim:
             rows.append({"upper": dTu, "lower": dTl})
         if o.thrust is not None and o.trim != "torque":
             rows.append({"upper": 1.0, "lower": -1.0})
-        return np.array([[row[m] for m in self.moving] for row in rows])
+        self.jacobian = np.array([[row[m] for m in self.moving] for row in rows])
 
     def step(self, x, g):
         """The next trim variables from the residuals g at x (Broyden's update of the Jacobian)."""
@@ -265,8 +286,12 @@ class _Trim:
         except np.linalg.LinAlgError:
             raise ConvergenceError("coaxial trim: singular sensitivity matrix (the trim variables do not "
                                    "change the residuals)") from None
-        limit = np.full(dx.shape, 0.3 * x.mean() if self.by_rpm else math.radians(5.0))
-        return x + np.clip(dx, -np.abs(limit), np.abs(limit))
+        return self.limited(x, dx)
+
+    def limited(self, x, dx):
+        """x + dx with each step limited (5 deg of collective, 30 % of rpm)."""
+        limit = 0.3 * np.abs(x) if self.by_rpm else np.full(np.shape(dx), math.radians(5.0))
+        return x + np.clip(dx, -limit, limit)
 
     def bounded(self, x):
         if self.by_rpm:
@@ -278,58 +303,102 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
                   environment: Environment = Environment(), extra_fields: Sequence[InflowField] = ()) -> CoaxialSolution:
     """Solve the coupled, optionally trimmed pair (module docstring).
 
-    Raises ConvergenceError (saying how far it got) when the outer iteration does not converge,
-    and CaseError for a trim that cannot be reached or a state the wake model cannot represent.
+    The unknowns z = (U_lz0, trim variables) are found as the root of G(z) = (U_lz0' - U_lz0, trim
+    residuals), where U_lz0' is the lower rotor's mean induced velocity after one pass. With
+    acceleration = "broyden" (default) one Broyden step in z follows each pass, starting from the
+    plain iteration (dG/dU = -1) and the rotors' isolated trim sensitivities; with "none" U_lz0 is
+    under-relaxed by `relaxation` and the trim alone takes Broyden steps. Raises ConvergenceError
+    (saying how far it got) when it does not converge, and CaseError for a trim that cannot be
+    reached or a state the wake model cannot represent.
     """
     lower = place_lower(upper, lower, options.spacing)
     trim = _Trim(upper, lower, options, state, environment)
+    tip_speed = lower.omega * lower.radius
     U_lz0, r_c = 0.0, None
+    su = sl = None
     history = {k: [] for k in ("r_c_R", "U_uzadd_m_s", "upper_thrust_N", "lower_thrust_N", "upper_torque_Nm",
                                "lower_torque_Nm", "upper_collective_deg", "lower_collective_deg",
                                "upper_rpm", "lower_rpm")}
+    joint = options.acceleration == "broyden"
+    jac = None
+    last = None
     for it in range(1, options.max_iterations + 1):
-        up_field = lower_induction_field(U_lz0, lower.radius, options)
-        su = solve(upper, state, environment, [up_field, *extra_fields])
+        up_fields = [lower_induction_field(U_lz0, lower.radius, options), *extra_fields]
+        su = solve(upper, state, environment, up_fields, guess=su)
         con = wake_contraction(su, options)
         offset = wake_offset(su, con)
-        sl = solve(lower, state, environment, [slipstream_field(su, lower, con, options, offset), *extra_fields])
+        low_fields = [slipstream_field(su, lower, con, options, offset), *extra_fields]
+        sl = solve(lower, state, environment, low_fields, guess=sl)
         U_new = mean_induced_axial(sl)
-        h = history
-        h["r_c_R"].append(con.r_c_R), h["U_uzadd_m_s"].append(float(np.ravel(up_field(np.zeros(1), np.zeros(1))[0])[0]))
-        h["upper_thrust_N"].append(su.thrust), h["lower_thrust_N"].append(sl.thrust)
-        h["upper_torque_Nm"].append(su.torque), h["lower_torque_Nm"].append(sl.torque)
-        h["upper_collective_deg"].append(math.degrees(upper.collective))
-        h["lower_collective_deg"].append(math.degrees(lower.collective))
-        h["upper_rpm"].append(upper.rpm), h["lower_rpm"].append(lower.rpm)
-        tip_speed = lower.omega * lower.radius
+        up_field = up_fields[0]
+        if trim.active and trim.jacobian is None:
+            trim.initialise(upper, lower, su, sl, up_fields, low_fields, state, environment)
+        _record(history, con, up_field, su, sl, upper, lower)
         coupled = (r_c is not None and abs(con.r_c_R - r_c) < options.tolerance
                    and abs(U_new - U_lz0) < options.tolerance * tip_speed)
-        trimmed = True
-        if trim.active:
-            g = trim.residuals(su, sl)
-            trimmed = bool(np.all(np.abs(g) <= 1e-9 * trim.scale(su, sl)))
+        g = trim.residuals(su, sl) if trim.active else np.zeros(0)
+        trimmed = not trim.active or bool(np.all(np.abs(g) <= 1e-9 * trim.scale(su, sl)))
         if coupled and trimmed:
             return CoaxialSolution(upper=su, lower=sl, options=options, contraction=con, wake_offset=offset,
                                    lower_mean_induced=U_new, iterations=it, history=history)
         r_c = con.r_c_R
-        U_lz0 = U_lz0 + options.relaxation * (U_new - U_lz0)
-        if trim.active and not trimmed:
-            x = trim.values(upper, lower)
-            x_new = trim.step(x, g)
-            x_b = trim.bounded(x_new)
-            trim.stuck = trim.stuck + 1 if np.any(x_b != x_new) else 0
-            if trim.stuck >= 8:
-                what = "thrust_N" if options.thrust is not None else "trim"
-                raise CaseError(f"coaxial.{what}", "the trim cannot be reached: the trim variables run to "
-                                f"their limits ({', '.join(f'{m} {v:.4g}' for m, v in zip(trim.moving, np.degrees(x_b) if not trim.by_rpm else x_b))}"
-                                f"{' deg' if not trim.by_rpm else ' rpm'}; got thrust {su.thrust + sl.thrust:.5g} N, "
-                                f"torques {su.torque:.5g} / {sl.torque:.5g} N m)")
-            upper, lower = trim.apply(upper, lower, x_b)
+        x = trim.values(upper, lower) if trim.active else np.zeros(0)
+        if joint:
+            # scaled unknowns and residuals: U / (Omega R); trim residuals over their scales
+            scale_g = trim.scale(su, sl) if trim.active else np.zeros(0)
+            z = np.concatenate([[U_lz0 / tip_speed], x])
+            G = np.concatenate([[(U_new - U_lz0) / tip_speed], g / np.where(scale_g > 0, scale_g, 1.0)])
+            if jac is None:
+                jac = np.zeros((z.size, z.size))
+                jac[0, 0] = -1.0
+                if trim.active:
+                    jac[1:, 1:] = trim.jacobian / scale_g[:, None]
+            elif last is not None:
+                dz, dG = z - last[0], G - last[1]
+                if np.dot(dz, dz) > 0.0:
+                    jac = jac + np.outer(dG - jac @ dz, dz) / np.dot(dz, dz)
+            last = (z, G)
+            try:
+                step = -np.linalg.solve(jac, G)
+            except np.linalg.LinAlgError:
+                raise ConvergenceError("coaxial iteration: singular Jacobian of the coupled, trimmed "
+                                       "problem (the trim variables do not change the residuals)") from None
+            U_lz0 = (z[0] + step[0]) * tip_speed
+            x_new = trim.limited(x, step[1:]) if trim.active else x
+        else:
+            U_lz0 = U_lz0 + options.relaxation * (U_new - U_lz0)
+            x_new = trim.step(x, g) if trim.active and not trimmed else x
+        if trim.active:
+            upper, lower = _apply_trim(trim, upper, lower, x, x_new, options, su, sl)
     raise ConvergenceError(
         f"coaxial iteration did not converge in {options.max_iterations} iterations: last change in r_c/R "
         f"{abs(history['r_c_R'][-1] - history['r_c_R'][-2]) if len(history['r_c_R']) > 1 else float('nan'):.3g}, "
         f"in U_lz0 {abs(U_new - U_lz0):.3g} m/s; torques {history['upper_torque_Nm'][-1]:.6g} / "
         f"{history['lower_torque_Nm'][-1]:.6g} N m, thrust {history['upper_thrust_N'][-1] + history['lower_thrust_N'][-1]:.6g} N")
+
+
+def _record(h, con, up_field, su, sl, upper, lower):
+    h["r_c_R"].append(con.r_c_R)
+    h["U_uzadd_m_s"].append(float(np.ravel(up_field(np.zeros(1), np.zeros(1))[0])[0]))
+    h["upper_thrust_N"].append(su.thrust), h["lower_thrust_N"].append(sl.thrust)
+    h["upper_torque_Nm"].append(su.torque), h["lower_torque_Nm"].append(sl.torque)
+    h["upper_collective_deg"].append(math.degrees(upper.collective))
+    h["lower_collective_deg"].append(math.degrees(lower.collective))
+    h["upper_rpm"].append(upper.rpm), h["lower_rpm"].append(lower.rpm)
+
+
+def _apply_trim(trim, upper, lower, x, x_new, options, su, sl):
+    """Set the new trim variables, refusing a trim that keeps running into its limits."""
+    x_b = trim.bounded(x_new)
+    trim.stuck = trim.stuck + 1 if np.any(x_b != x_new) else 0
+    if trim.stuck >= 8:
+        what = "thrust_N" if options.thrust is not None else "trim"
+        shown = x_b if trim.by_rpm else np.degrees(x_b)
+        unit = " rpm" if trim.by_rpm else " deg"
+        raise CaseError(f"coaxial.{what}", "the trim cannot be reached: the trim variables run to their limits ("
+                        + ", ".join(f"{m} {v:.4g}{unit}" for m, v in zip(trim.moving, shown))
+                        + f"; got thrust {su.thrust + sl.thrust:.5g} N, torques {su.torque:.5g} / {sl.torque:.5g} N m)")
+    return trim.apply(upper, lower, x_b)
 
 
 def place_lower(upper: Rotor, lower: Rotor, spacing: float) -> Rotor:

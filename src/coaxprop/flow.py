@@ -88,10 +88,12 @@ class InflowField:
     """An extra inflow: function(r [m], psi [rad]) -> (U_z, U_theta, U_r) [m/s], in the element
     components above, broadcastable to the shape of r and psi. jump_radii [m] are radii where it is
     discontinuous: the rotor places a double section there, and the field is evaluated just inside
-    (inner copy) and just outside (outer copy) of each."""
+    (inner copy) and just outside (outer copy) of each. A field that declares itself axisymmetric
+    spares the solver checking it at several azimuths."""
 
     function: FieldFunction
     jump_radii: tuple = ()
+    axisymmetric: bool | None = None  # True if it does not vary with azimuth; None: not known
 
     def __call__(self, r, psi):
         return self.function(r, psi)

@@ -82,7 +82,7 @@ def choose_azimuth_count(rotor: Rotor, state: FlightState, r, r_eval, fields=())
     at 12 positions, to 1e-12 of the tip speed), else DEFAULT_ASYMMETRIC_AZIMUTHS."""
     if rotor.azimuths is not None:
         return rotor.azimuths
-    if not fields and not np.any(state.body_rates):
+    if all(f.axisymmetric for f in fields) and not np.any(state.body_rates):
         v0 = freestream_in_rotor_axes(state, rotor.mount)
         in_plane = np.hypot(v0[0], v0[1])
         return 1 if in_plane <= 1e-12 * rotor.omega * rotor.radius else DEFAULT_ASYMMETRIC_AZIMUTHS
@@ -114,10 +114,12 @@ def integrate(blade: Blade, psi, dT, dQ, rotation_sign: int):
 
 
 def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
-          fields: Sequence[InflowField] = (), xtol: float = 1e-12) -> RotorSolution:
+          fields: Sequence[InflowField] = (), xtol: float = 1e-12,
+          guess: RotorSolution | None = None) -> RotorSolution:
     """Solve one rotor in the flight state plus any extra inflow fields.
 
-    Raises ConvergenceError if any element fails to converge.
+    guess: a nearby solution of the same rotor (e.g. the previous pass of a coupled iteration),
+    used only to narrow the root brackets. Raises ConvergenceError if any element fails to converge.
     """
     blade, r_eval = discretise(rotor, fields)
     n_az = choose_azimuth_count(rotor, state, blade.r, r_eval, fields)
@@ -129,7 +131,8 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
                  polar=rotor.polar, density=environment.density, viscosity=environment.viscosity,
                  speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
                  hub_loss=rotor.hub_loss)
-    el = solve_sections(p, xtol=xtol)
+    phi_guess = guess.elements.phi if guess is not None else None
+    el = solve_sections(p, xtol=xtol, phi_guess=phi_guess)
     require_converged(el, f"rotor {rotor.name}", blade.r[None, :])
     thrust, torque, force, moment = integrate(blade, psi, el.dT, el.dQ, rotor.rotation_sign)
     return RotorSolution(rotor=rotor, environment=environment, blade=blade, psi=psi, elements=el,
