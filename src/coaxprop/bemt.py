@@ -38,7 +38,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from . import kernel
 from .errors import ConvergenceError
+from .polars import AnalyticPolar
 
 F_FLOOR = 1e-12
 BAND_EDGE = -2.5  # s = U_z / w_a at a = 0.4, where Buhl's curve leaves momentum theory
@@ -333,7 +335,9 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100, phi_gue
     if phi_guess is not None and np.shape(phi_guess) == shape:
         guess = np.ravel(phi_guess)
     if n <= CHUNK:
-        out = _solve_flat(fp, p.polar, xtol, maxiter, guess)
+        # small problems: the compiled kernel where it applies (it gives the same roots); large
+        # ones: NumPy's vectorised loops are faster per element than compiled scalar code
+        out = _solve_flat(fp, p.polar, xtol, maxiter, guess, compiled=True)
     else:
         parts = [_solve_flat(subset(fp, p.polar, slice(i, i + CHUNK)), p.polar, xtol, maxiter,
                              None if guess is None else guess[i:i + CHUNK])
@@ -342,7 +346,7 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100, phi_gue
     return SectionSolution(**{name: np.reshape(v, shape) for name, v in out.items()})
 
 
-def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None) -> dict:
+def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None, compiled=False) -> dict:
     """solve_sections on a flat problem whose polar is bound (polar: the unbound one)."""
     k = loss_exponents(fp)
 
@@ -352,10 +356,15 @@ def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None) -> dict:
         return residual(x, subset(fp, polar, idx), tuple(None if e is None else e[idx] for e in k))
 
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        lower, upper, phi0, cl0, V0 = brackets(fp)
-        a, b, fa, fb = narrowed_brackets(f, fp, lower, upper, phi0, cl0, V0, phi_guess)
-        bracketed = (np.sign(fa) * np.sign(fb) <= 0.0) & np.isfinite(fa) & np.isfinite(fb)
-        phi, ok = chandrupatla(f, a, b, fa, fb, xtol=xtol, maxiter=maxiter)
+        if compiled and type(polar) is AnalyticPolar and kernel.available():
+            phi, ok = kernel.solve_roots(fp.r, fp.chord, fp.pitch, fp.ux, fp.ut, fp.blades, fp.radius,
+                                         fp.hub_radius, fp.tip_loss, fp.hub_loss, polar, xtol, maxiter, phi_guess)
+            bracketed = True
+        else:
+            lower, upper, phi0, cl0, V0 = brackets(fp)
+            a, b, fa, fb = narrowed_brackets(f, fp, lower, upper, phi0, cl0, V0, phi_guess)
+            bracketed = (np.sign(fa) * np.sign(fb) <= 0.0) & np.isfinite(fa) & np.isfinite(fb)
+            phi, ok = chandrupatla(f, a, b, fa, fb, xtol=xtol, maxiter=maxiter)
         W, w, alpha, cl, cd, F, q, band, reynolds, mach = _state(phi, fp, k)
         if reynolds is None:
             reynolds, mach = W * fp.chord / fp.viscosity, W / fp.speed_of_sound

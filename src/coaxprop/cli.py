@@ -75,6 +75,10 @@ def cmd_demo(args) -> int:
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command in ("solve", "demo"):
+        from . import kernel
+
+        kernel.set_mode("numpy")  # one-shot: importing Numba would cost more than it saves
     try:
         return {"solve": cmd_solve, "demo": cmd_demo}[args.command](args)
     except CaseError as e:

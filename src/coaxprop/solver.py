@@ -12,6 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
+from .errors import CaseError
 from .bemt import Sections, SectionSolution, require_converged, solve_sections
 from .flow import Environment, FlightState, InflowField, element_inflow, freestream_in_rotor_axes, jump_radii
 from .geometry import Blade, trapezoid_weights, with_sections
@@ -106,6 +107,8 @@ def integrate(blade: Blade, psi, dT, dQ, rotation_sign: int):
     cos, sin = np.cos(psi)[:, None], np.sin(psi)[:, None]
     thrust = float(np.mean(dT @ wr))
     torque = float(np.mean(dQ @ wr))
+    if len(psi) == 1:  # one azimuth only where the inflow is axisymmetric: over a revolution these vanish
+        return thrust, torque, np.zeros(2), np.zeros(2)
     fx = np.mean((dQ / r * sin) @ wr)
     fy = np.mean((-s * dQ / r * cos) @ wr)
     mx = np.mean((-s * r * dT * sin) @ wr)
@@ -123,6 +126,11 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
     """
     blade, r_eval = discretise(rotor, fields)
     n_az = choose_azimuth_count(rotor, state, blade.r, r_eval, fields)
+    if n_az == 1 and rotor.azimuths == 1 and choose_azimuth_count(rotor.replace(azimuths=None), state, blade.r,
+                                                                   r_eval, fields) != 1:
+        raise CaseError(f"rotor.{rotor.name}.azimuths", "one azimuth position cannot represent this inflow, which "
+                        "varies around the disk (oblique flow, body rates or an offset field); leave azimuths "
+                        "out or give 8 or more (got 1)")
     psi = azimuths(n_az)
     ux, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval)
     ut = rotor.omega * blade.r[None, :] + uth

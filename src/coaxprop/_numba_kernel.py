@@ -1,0 +1,166 @@
+"""Numba-compiled section root find for the analytic polar (see kernel.py). Imported lazily."""
+import math
+
+import numpy as np
+from numba import njit
+
+jit = njit(cache=True, nogil=True)
+
+
+@jit
+def viterna(a, a_s, cl_s, cd_s, cd_max):
+    s_s, c_s = math.sin(a_s), math.cos(a_s)
+    a2 = (cl_s - cd_max * s_s * c_s) * s_s / (c_s * c_s)
+    s, c = math.sin(a), math.cos(a)
+    s = max(s, 1e-12)
+    return 0.5 * cd_max * math.sin(2.0 * a) + a2 * c * c / s
+
+
+@jit
+def polar_cl(alpha, p):
+    cl_alpha, alpha0, cl_max, cl_min, cd0, cd1, cd2, cd_max = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    a = alpha
+    if abs(a) >= math.pi:
+        a = (a + math.pi) % (2.0 * math.pi) - math.pi
+    lo, hi = alpha0 + cl_min / cl_alpha, alpha0 + cl_max / cl_alpha
+    if lo <= a <= hi:
+        return cl_alpha * (a - alpha0)
+    if abs(a) > 0.5 * math.pi:
+        return 0.5 * cd_max * math.sin(2.0 * a)
+    if a > 0.0:
+        return viterna(min(max(a, hi), 0.5 * math.pi), hi, cl_max, cd0 + cd1 * hi + cd2 * hi * hi, cd_max)
+    return -viterna(min(max(-a, -lo), 0.5 * math.pi), -lo, -cl_min, cd0 + cd1 * lo + cd2 * lo * lo, cd_max)
+
+
+@jit
+def loss(k_tip, k_hub, abs_sin):
+    inv = 1.0 / max(abs_sin, 1e-300)
+    F = 1.0
+    if k_tip >= 0.0:
+        F = (2.0 / math.pi) * math.acos(math.exp(-k_tip * inv))
+    if k_hub >= 0.0:
+        F = F * (2.0 / math.pi) * math.acos(math.exp(-k_hub * inv))
+    return max(F, 1e-12)
+
+
+@jit
+def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, p):
+    sin, cos = math.sin(phi), math.cos(phi)
+    W = ux * sin + ut * cos
+    w = ut * sin - ux * cos
+    cl = polar_cl(pitch - phi, p)
+    abs_sin = abs(sin)
+    F = loss(k_tip, k_hub, abs_sin)
+    wa = w * cos
+    q = abs_sin
+    if ux * wa < 0.0 and abs(ux) < 2.5 * abs(wa):
+        s = ux / wa
+        if s <= -1.0:
+            g = (2.0 / 9.0) * s * s + s / 9.0 + 7.0 / 18.0
+        else:
+            t = s + 1.0
+            g = 0.5 + t * (-1.0 / 3.0 + t * (7.0 / 6.0 - t / 3.0))
+        q = abs(wa) * g / max(W, 1e-300)
+    return (4.0 * math.pi) * r * F * q * w - (0.5 * B) * c * cl * W
+
+
+@jit
+def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, p, xtol, maxiter):
+    if fa == 0.0:
+        return a, True
+    if fb == 0.0:
+        return b, True
+    cc, fc = b, fb
+    t = 0.5
+    tol = 4.0 * 2.220446049250313e-16 * abs(a) + xtol
+    xm = a if abs(fa) < abs(fb) else b
+    for _ in range(maxiter):
+        xt = a + t * (b - a)
+        ft = resid(xt, r, c, pitch, ux, ut, B, k_tip, k_hub, p)
+        if (ft > 0.0) == (fa > 0.0):
+            cc, fc = a, fa
+        else:
+            cc, fc, b, fb = b, fb, a, fa
+        a, fa = xt, ft
+        xm = a if abs(fa) < abs(fb) else b
+        tlim = tol / abs(b - cc)
+        if tlim > 0.5 or fa == 0.0:
+            return xm, True
+        xi = (a - b) / (cc - b)
+        ph = (fa - fb) / (fc - fb)
+        if ph * ph < xi and (1.0 - ph) ** 2 < 1.0 - xi:
+            t = fa / (fb - fa) * fc / (fb - fc) + (cc - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb)
+        else:
+            t = 0.5
+        t = min(max(t, tlim), 1.0 - tlim)
+    return xm, False
+
+
+@jit
+def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, guess):
+    n = r.size
+    phi = np.empty(n)
+    ok = np.empty(n, dtype=np.bool_)
+    half = 0.5 * math.pi * (1.0 - 1e-9)
+    for i in range(n):
+        ri, ci, th, uxi, uti = r[i], chord[i], pitch[i], ux[i], ut[i]
+        k_tip = B * max(R - ri, 0.0) / (2.0 * ri) if tip_loss else -1.0
+        k_hub = B * max(ri - Rhub, 0.0) / (2.0 * Rhub) if (hub_loss and Rhub > 0.0) else -1.0
+        phi0 = math.atan2(uxi, uti)
+        V0 = math.hypot(uxi, uti)
+        cl0 = polar_cl(th - phi0, p)
+        positive = cl0 >= 0.0
+        lower = phi0 if positive else phi0 - half
+        upper = phi0 + half if positive else phi0
+        # first guess: the closed-form BEMT linearised about phi0 (bemt.first_guess)
+        a_slope = max((cl0 - polar_cl(th - phi0 - 1e-3, p)) / 1e-3, 0.5)
+        half_bc = 0.5 * B * ci
+        cq = half_bc * cl0
+        d = 0.0
+        for _ in range(4):
+            F = loss(k_tip, k_hub, abs(math.sin(phi0 + d)))
+            k = 4.0 * math.pi * ri * F
+            A, bq = k * math.cos(phi0), k * math.sin(phi0) + half_bc * a_slope
+            disc = bq * bq + 4.0 * A * cq
+            if disc > 0.0 and bq > 0.0:
+                sq = math.sqrt(disc)
+                d = 2.0 * cq / (bq + (sq if cq >= 0.0 else -sq))
+            else:
+                d = cq / max(abs(bq), 1e-30)
+            d = min(max(d, -1.2), 1.2)
+        # candidate points, sorted, clipped into the bracket; keep the sub-interval with the sign change
+        m = 2 if guess.size == 0 else 6
+        pts = np.empty(m)
+        pts[0], pts[1] = phi0 + 0.7 * d, phi0 + 1.4 * d
+        if m == 6:
+            dg = guess[i] - phi0
+            pts[2], pts[3], pts[4], pts[5] = (phi0 + 0.99 * dg, phi0 + 0.9999 * dg, phi0 + 1.0001 * dg,
+                                              phi0 + 1.01 * dg)
+        for j in range(m):
+            pts[j] = min(max(pts[j], lower), upper)
+        pts.sort()
+        a, fa = lower, np.nan
+        if positive:
+            fa = -0.5 * B * ci * cl0 * V0
+        b, fb = upper, np.nan
+        if not positive:
+            fb = -0.5 * B * ci * cl0 * V0
+        found = False
+        for j in range(m):
+            fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+            if fj >= 0.0:
+                b, fb = pts[j], fj
+                found = True
+                break
+            a, fa = pts[j], fj
+        if not found:
+            b = upper
+            if positive:
+                fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+        if a == lower and not positive:
+            fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+        good = (fa <= 0.0 and fb >= 0.0) and math.isfinite(fa) and math.isfinite(fb)
+        x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, p, xtol, maxiter)
+        phi[i] = x
+        ok[i] = conv and good
+    return phi, ok
