@@ -156,7 +156,7 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         chord = s.array(key_c, min_length=2)
         twist = s.array("twist_deg", min_length=2)
         s.finish()
-        r_key, c_key = s.key(key_r), s.key(key_c)
+        r_key, c_key, t_key = s.key(key_r), s.key(key_c), s.key("twist_deg")
         for k, a in ((c_key, chord), (s.key("twist_deg"), twist)):
             if a.size != r.size:
                 raise CaseError(k, f"must have as many values as {key_r} ({r.size}) (got {a.size})")
@@ -167,8 +167,8 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         g = read_geometry_file(full, t.key("geometry_file"))
         scale = radius if g.units == "r_R" else 1.0
         r, chord, twist = g.r * scale, g.chord * scale, g.twist_deg
-        r_key = c_key = t.key("geometry_file")
-    check_sections(r, chord, twist, radius, hub, r_key, c_key)
+        r_key = c_key = t_key = t.key("geometry_file")
+    check_sections(r, chord, twist, radius, hub, r_key, c_key, t_key, chord_unit=scale)
     blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist))
     n = t.integer("n_sections", None, ge=2, le=MAX_SECTIONS)
     if n is not None:
@@ -188,8 +188,12 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
     return blade
 
 
-def check_sections(r, chord, twist, radius, hub, r_key, c_key):
-    """Radii strictly increasing inside (hub, tip]; chords positive."""
+def check_sections(r, chord, twist, radius, hub, r_key, c_key, t_key, chord_unit=1.0):
+    """Radii strictly increasing inside (hub, tip]; chords positive; twist within +-90 deg.
+
+    r, chord [m]; chord_unit [m]: the unit the chords were given in (R for chord_R, 1 for metres),
+    so that a bad chord is reported as written.
+    """
     if r.size > MAX_SECTIONS:
         raise CaseError(r_key, f"at most {MAX_SECTIONS} sections (got {r.size})")
     d = np.diff(r)
@@ -206,10 +210,10 @@ def check_sections(r, chord, twist, radius, hub, r_key, c_key):
         raise CaseError(r_key, f"radii must be positive (got {r[0] / radius:g} R)")
     if np.any(chord <= 0.0):
         i = int(np.argmax(chord <= 0.0))
-        raise CaseError(c_key, f"chords must be positive, section {i} (got {chord[i] / (radius if 'R' in c_key else 1):g})")
+        raise CaseError(c_key, f"chords must be positive, section {i} (got {chord[i] / chord_unit:g})")
     if np.any(np.abs(twist) > 90.0):
         i = int(np.argmax(np.abs(twist) > 90.0))
-        raise CaseError(r_key.rsplit(".", 1)[0] + ".twist_deg", f"twist must lie within +-90 deg, section {i} (got {twist[i]:g})")
+        raise CaseError(t_key, f"twist must lie within +-90 deg, section {i} (got {twist[i]:g})")
 
 
 def parse_airfoil(t: Table, blade: Blade):
