@@ -43,13 +43,15 @@ def read_text(path: str, key: str) -> list[str]:
         raise CaseError(key, f"cannot read the file: {e.strerror} (got {show(path)})") from None
 
 
-def _numbers(parts, path, lineno, key, expected):
+def _numbers(line, sep, path, lineno, key, expected):
+    """The 3 finite numbers of one section line; CaseError quoting the line as written otherwise."""
+    parts = [p.strip() for p in line.split(sep)]
     try:
         values = [float(p) for p in parts]
     except ValueError:
-        raise CaseError(key, f"{path} line {lineno}: expected {expected} (got {show(' '.join(parts))})") from None
+        raise CaseError(key, f"{path} line {lineno}: expected {expected} (got {show(line)})") from None
     if len(values) != 3 or not all(np.isfinite(values)):
-        raise CaseError(key, f"{path} line {lineno}: expected {expected} (got {show(' '.join(parts))})")
+        raise CaseError(key, f"{path} line {lineno}: expected {expected} (got {show(line)})")
     return values
 
 
@@ -71,5 +73,5 @@ def read_geometry_file(path: str, key: str) -> GeometryTable:
                              f"radius_m,chord_m,twist_deg or a UIUC header 'r/R c/R beta' (got {show(header)})")
     if not rows:
         raise CaseError(key, f"{path}: no sections after the header")
-    data = np.array([_numbers([p.strip() for p in l.split(sep)], path, n, key, expected) for n, l in rows])
+    data = np.array([_numbers(l, sep, path, n, key, expected) for n, l in rows])
     return GeometryTable(units, data[:, 0], data[:, 1], data[:, 2])
