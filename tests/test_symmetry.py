@@ -155,6 +155,37 @@ def test_reversed_rotor_in_mirrored_lateral_wind_is_the_mirror_image():
     assert cw["hub"]["My_Nm"] == pytest.approx(ccw["hub"]["My_Nm"], abs=1e-12 * m_scale)
 
 
+@pytest.mark.parametrize("rotation", ["ccw", "cw"])
+def test_edgewise_flow_loads_the_advancing_side_and_drags_the_hub_downstream(rotation):
+    """Directions, not only symmetry (flow.py frames): the in-plane flow runs along +x_r, so the
+    blade at psi = 90 deg, moving along e_t = -x_r, advances into it. Its higher tangential speed
+    gives more thrust there, and the in-plane hub force H is the blades' drag, pointing downstream
+    (+x_r). The hub moments and forces equal their definitions, computed here from the per-azimuth
+    loads: M = mean_psi Int r e_r x (-dT z_r) dr, F = mean_psi Int -(dQ/r) e_t dr."""
+    case = harrington_case(azimuths=36, rotation=rotation, velocity_m_s=25.0, inflow_angle_deg=90.0)
+    s = solve(load_case(case).rotors[0], FlightState(velocity=25.0, inflow_angle=math.radians(90.0)))
+    i90, i270 = 9, 27  # psi = 90 and 270 deg of 36 positions
+    assert np.all(s.ut[i90] - s.ut[i270] == pytest.approx(50.0, rel=1e-12))  # +-V on either side
+    assert s.elements.dT[i90].sum() > s.elements.dT[i270].sum()
+    sign = s.rotor.rotation_sign
+    psi = s.psi[:, None]
+    e_r = np.stack([np.cos(psi), sign * np.sin(psi), 0 * psi], axis=-1)  # (n_az, 1, 3)
+    e_t = np.stack([-np.sin(psi), sign * np.cos(psi), 0 * psi], axis=-1)
+    z = np.array([0.0, 0.0, 1.0])
+    r = s.blade.r[None, :, None]
+    wr = trapezoid_weights(s.blade.r)
+    moment = np.cross(r * e_r, -s.elements.dT[..., None] * z)  # per unit span, (n_az, n_r, 3)
+    force = -(s.elements.dQ[..., None] / r) * e_t
+    M = np.einsum("ajk,j->ak", moment, wr).mean(axis=0)
+    F = np.einsum("ajk,j->ak", force, wr).mean(axis=0)
+    # 1e-10 of the scales: the same sums in another order
+    assert s.hub_force == pytest.approx(F[:2], abs=1e-10 * s.torque / s.rotor.radius)
+    assert s.hub_moment == pytest.approx(M[:2], abs=1e-10 * s.thrust * s.rotor.radius)
+    assert s.hub_force[0] > 0.0  # H downstream
+    # the advancing side lies at e_r(90 deg) = sign * y_r: rolling moment towards the retreating side
+    assert np.sign(s.hub_moment[0]) == -sign
+
+
 # ----------------------------------------------------------------------------------------------
 # continuity in the axial speed
 # ----------------------------------------------------------------------------------------------
