@@ -193,3 +193,18 @@ def test_momentum_form_holds_for_a_propeller_in_climb():
     # relative 1e-9, as above
     assert float(np.mean(dT_m @ wr)) == pytest.approx(s.thrust, rel=1e-9)
     assert float(np.mean(dQ_m @ wr)) == pytest.approx(s.torque, rel=1e-9)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG (bemt.py _state / api.validity_warnings): the hub station, where F is floored at 1e-12 and "
+    "the root is just cl = 0, keeps a blade induced velocity w = -5.1 m/s (a = 0.63) although its "
+    "annulus mean F w is zero, and "
+    "is flagged as turbulent wake; with 10 sections that is 10 % of the elements and an ordinary "
+    "8 m/s climb is reported as outside the model's validity"))
+def test_ordinary_climb_is_not_reported_as_turbulent_wake():
+    case = _harrington_dict(8.0, velocity_m_s=8.0)
+    case["rotor"][0]["n_sections"] = 10
+    result = coaxprop.solve_case(case)
+    # momentum theory holds in climb away from windmilling: no element in the empirical band
+    assert result["rotors"]["rotor1"]["turbulent_wake_fraction"] == 0.0
+    assert result["warnings"] == []
