@@ -4,6 +4,7 @@ CSV: a header naming the columns, r_R,chord_R,twist_deg (fractions of the tip ra
 radius_m,chord_m,twist_deg, then one section per line. '#' starts a comment.
 UIUC (Brandt & Selig, UIUC Propeller Database): whitespace-separated columns r/R, c/R, beta [deg]
 after a header line such as ' r/R    c/R    beta'.
+Built-in geometries shipped with the package are named "builtin:NAME" (BUILTIN_GEOMETRIES).
 """
 from __future__ import annotations
 
@@ -14,6 +15,10 @@ import numpy as np
 
 from ..errors import CaseError
 from ..validate import show
+
+BUILTIN_PREFIX = "builtin:"
+# name -> file in coaxprop/data (each file's header comment says where it comes from)
+BUILTIN_GEOMETRIES = {"seed_8x6": "seed_8x6_geometry.csv"}
 
 CSV_COLUMNS = {("r_R", "chord_R", "twist_deg"): "r_R", ("radius_m", "chord_m", "twist_deg"): "radius_m"}
 
@@ -26,6 +31,20 @@ class GeometryTable:
     r: np.ndarray
     chord: np.ndarray
     twist_deg: np.ndarray
+
+
+def resolve_geometry_path(path: str, base_dir: str, key: str) -> str:
+    """A geometry file's path: "builtin:NAME" for a geometry shipped with coaxprop, else a path
+    (relative ones relative to base_dir, the case file's folder)."""
+    if path.startswith(BUILTIN_PREFIX):
+        name = path[len(BUILTIN_PREFIX):]
+        if name not in BUILTIN_GEOMETRIES:
+            raise CaseError(key, f"unknown built-in geometry, known: {', '.join(BUILTIN_PREFIX + n for n in BUILTIN_GEOMETRIES)} "
+                                 f"(got {show(path)})")
+        from importlib import resources
+
+        return str(resources.files("coaxprop") / "data" / BUILTIN_GEOMETRIES[name])
+    return path if os.path.isabs(path) else os.path.join(base_dir, path)
 
 
 def read_text(path: str, key: str) -> list[str]:
