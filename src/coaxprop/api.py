@@ -38,5 +38,10 @@ def solve_case(case: str | os.PathLike | dict) -> dict:
     Returns a dict with the content of `coaxprop solve --json` (CONTRACT.md). Raises CaseError
     for bad input and ConvergenceError when the solution does not converge.
     """
-    solutions, warnings = solve_case_objects(load_case(case))
+    parsed = load_case(case)
+    if parsed.wing is not None:  # a propeller behind a wing tip (wingtip.py)
+        from .wingtip_result import solve_wingtip_case
+
+        return solve_wingtip_case(parsed)
+    solutions, warnings = solve_case_objects(parsed)
     return case_result(solutions, warnings)

@@ -11,7 +11,7 @@ import numpy as np
 
 from .errors import CaseError
 from .flow import Environment, FlightState, Mount, tilt_axis
-from .formats.geometry_files import read_geometry_file
+from .formats.geometry_files import read_geometry_file, resolve_geometry_path
 from .geometry import Blade, with_sections
 from .polars import AnalyticPolar, viterna_cd_max
 from .rotor import Rotor
@@ -31,6 +31,7 @@ class Case:
     rotors: tuple
     coaxial: dict | None = None
     source: str = "<dict>"
+    wing: object = None  # a wingtip.WingtipSetup for a case with a [wing] table
 
 
 def load_case(case: str | os.PathLike | dict) -> Case:
@@ -72,8 +73,14 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
     coaxial = None
     if coax_t is not None:
         coaxial = parse_coaxial(coax_t, names)
+    wing_t = top.table("wing", None)
+    wing = None
+    if wing_t is not None:  # a wing whose tip vortex reaches one of the rotors (wing_case.py)
+        from .wing_case import parse_wing
+
+        wing, rotors = parse_wing(wing_t, rotors, rotors_raw, flight)
     top.finish()
-    return Case(environment, flight, tuple(rotors), coaxial, source)
+    return Case(environment, flight, tuple(rotors), coaxial, source, wing=wing)
 
 
 def parse_environment(t: Table) -> Environment:
@@ -163,7 +170,7 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         r, chord = r * scale, chord * scale
     else:
         path = t.string("geometry_file")
-        full = path if os.path.isabs(path) else os.path.join(base_dir, path)
+        full = resolve_geometry_path(path, base_dir, t.key("geometry_file"))
         g = read_geometry_file(full, t.key("geometry_file"))
         scale = radius if g.units == "r_R" else 1.0
         r, chord, twist = g.r * scale, g.chord * scale, g.twist_deg

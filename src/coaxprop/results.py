@@ -97,6 +97,10 @@ def summary_table(result: dict) -> str:
     t = result["total"]
     lines.append(f"total: thrust {t['thrust_N']:.6g} N, power {t['power_W']:.6g} W, "
                  f"net torque {t['net_torque_Nm']:.6g} N m (ccw positive)")
+    if "wing" in result:  # a propeller behind a wing tip
+        from .wingtip_result import summary_lines
+
+        lines += summary_lines(result)
     for w in result.get("warnings", []):
         lines.append(f"warning: {w}")
     return "\n".join(lines)
