@@ -31,8 +31,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Solve one operating point; print a summary table on stdout.")
     s.add_argument("case", help="case file (TOML, see CONTRACT.md and docs/case-file.md)")
     s.add_argument("--json", metavar="OUT.json", help="write the result as JSON ('-' for stdout, and nothing else there)")
-    d = sub.add_parser("demo", help="run the built-in default case with report and plots",
-                       description="Harrington rotor 1 alone in hover: summary, JSON and plots.")
+    d = sub.add_parser("demo", help="run the built-in default cases with report and plots",
+                       description="Harrington rotor 1 alone in hover, then an 8x6 pusher propeller behind "
+                       "a wing tip: summaries, JSON and plots.")
     d.add_argument("--out", metavar="DIR", default="coaxprop-demo", help="output folder (default: coaxprop-demo)")
     return p
 

@@ -1,4 +1,5 @@
-"""`coaxprop demo`: the built-in default case, Harrington rotor 1 alone in hover."""
+"""`coaxprop demo`: the built-in default cases: Harrington rotor 1 alone in hover, then the seed's
+8x6 pusher propeller behind a wing tip (docs/wingtip.md)."""
 from __future__ import annotations
 
 import csv
@@ -53,4 +54,35 @@ def run_demo(out_dir: str) -> dict:
                       "Harrington rotor 1 alone, hover")
     print(f"wrote {out_dir}/harrington_rotor1_single.json, harrington_rotor1_single_spanwise.png, "
           f"harrington_rotor1_single_ct_cp.png")
+    run_wingtip_demo(out_dir)
+    return result
+
+
+def run_wingtip_demo(out_dir: str) -> dict:
+    """The built-in wingtip case: summary, JSON, spanwise loads with and without the vortex, and
+    CT, CP, eta over airspeed with and without it (the seed's figs. 15, 16)."""
+    from . import plots
+    from .api import solve_case
+    from .cli import write_json
+    from .wingtip import compare_over_speed
+
+    path = builtin_case_path("wingtip_8x6.toml")
+    result = solve_case(path)
+    case = load_case(path)
+    rotor = next(r for r in case.rotors if r.name == case.wing.propeller)
+    w = result["wing"]
+    print()
+    print(f"coaxprop demo: 8x6 pusher propeller (+10 deg pitch, {rotor.rpm:.0f} rpm) behind the right tip of a "
+          f"{w['span_m']:g} m wing carrying {case.wing.value:g} kg, at {w['airspeed_m_s']:g} m/s")
+    print(summary_table(result))
+    write_json(result, os.path.join(out_dir, "wingtip_8x6.json"))
+    both = {"converged": True, "rotors": {"in the tip vortex": result["rotors"][rotor.name],
+                                          "isolated": result["wingtip"]["isolated"]}}
+    plots.spanwise_loads(both, os.path.join(out_dir, "wingtip_8x6_spanwise.png"),
+                         "8x6 pusher behind a wing tip, 14 m/s")
+    table = compare_over_speed(rotor, case.wing, np.arange(10.0, 30.01, 1.0), case.environment)
+    plots.wingtip_comparison(table, os.path.join(out_dir, "wingtip_8x6_speed.png"),
+                             f"8x6 (+10 deg) at {rotor.rpm:.0f} rpm behind a wing tip ({case.wing.value:g} kg, "
+                             f"{w['span_m']:g} m span)")
+    print(f"wrote {out_dir}/wingtip_8x6.json, wingtip_8x6_spanwise.png, wingtip_8x6_speed.png")
     return result
