@@ -12,19 +12,20 @@ t = s / V (s the vortex path from the tip's leading edge to the propeller disk),
 
     r_core = sqrt(r_core0^2 + 4 alpha delta nu t),
 
-with Squire's eddy-viscosity factor delta = 1 + a1 Gamma_v / nu (Squire 1965; a1 = 2e-4 as in
-Bhagwat & Leishman 2000) or delta = 1 (laminar, the seed's formula). DEFAULT: turbulent (Squire).
-Reason: a UAV tip vortex has Gamma_v / nu of 1e4-1e5, far beyond laminar; measured near-wake
-cores are of the order of a few per cent of the chord, several times the laminar value from a
-millimetre trailing edge, and the Squire core is the engineering model built for that. The
+with Squire's eddy-viscosity factor delta = 1 + a1 Gamma_v / nu (Squire 1965; a1 = 2e-4, the value of
+METHOD.md section 6) or delta = 1 (laminar, the seed's formula). DEFAULT: turbulent (Squire).
+Reason: a UAV tip vortex has Gamma_v / nu of 1e4-1e5, far beyond laminar, and measured near-wake
+cores are of the order of a few per cent of the chord, several times what laminar diffusion from a
+millimetre trailing edge gives over a chord's age; Squire's eddy viscosity is the engineering model
+for that. The
 laminar core is kept as an option (`core_growth="laminar"`) and both are shown in
 docs/wingtip.md. A centred vortex's core is far inside the propeller's hub radius either way;
 the choice matters when the vortex passes through the blades (an offset centre).
 
 Axial velocity in the core (Garmann & Visbal; the seed's eq. 44): du exp(-d^2 / r_a^2) along the
 vortex axis, with |du| = max(u_theta) / q, q = 1.567 (the seed's swirl parameter), the sign an
-option (deficit, the default: the air in the core moves more slowly relative to the wing; excess;
-or none). Gaussian radius r_a: DEFAULT r_core / sqrt(alpha) (Batchelor's q-vortex reading: the
+option (deficit, the default, as the seed names it: the air in the core moves more slowly relative
+to the wing; excess, a jet-like core; or none). Gaussian radius r_a: DEFAULT r_core / sqrt(alpha) (Batchelor's q-vortex reading: the
 axial defect diffuses like the vorticity, whose Gaussian radius is r_core / sqrt(alpha); METHOD.md
 section 6), or the seed's literal r_core (`axial_radius="core"`).
 
