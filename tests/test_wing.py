@@ -140,3 +140,35 @@ def test_wingtip_propeller_with_a_non_pusher_axis_is_refused(tmp_path, capsys):
     path.write_text(BASE.replace("[wing]\n", "[rotor.mount]\naxis = [0.0, 0.0, 1.0]\n\n[wing]\n", 1))
     assert main(["solve", str(path)]) == 2
     assert capsys.readouterr().err.startswith("error: rotor.pusher.mount.axis:")
+
+
+def test_solve_reports_the_wing_and_the_propeller_with_and_without_the_vortex():
+    import json
+
+    from coaxprop import solve_case
+
+    r = solve_case(builtin_case_path("wingtip_8x6.toml"))
+    json.dumps(r, allow_nan=False)
+    rot = r["rotors"]["pusher"]
+    for k in ("thrust_N", "torque_Nm", "power_W", "CT", "CQ", "CP", "CT_prop", "CP_prop", "J", "eta", "FM", "sections"):
+        assert k in rot  # CONTRACT.md fields intact: the propeller in the vortex
+    assert r["total"]["thrust_N"] == rot["thrust_N"]
+    w = r["wing"]
+    assert w["lift_N"] == pytest.approx(2.5 * GRAVITY, rel=1e-12)
+    assert w["CDi"] == pytest.approx(w["CL"] ** 2 / (math.pi * w["aspect_ratio"] * w["span_efficiency"]), rel=1e-12)
+    v = w["vortex"]
+    assert v["gamma_v_m2_s"] == pytest.approx(w["gamma_root_m2_s"]) and v["core_radius_m"] > 0.001
+    assert v["propeller_turns_against_vortex"] is True
+    iso = r["wingtip"]["isolated"]
+    assert rot["thrust_N"] > iso["thrust_N"] and rot["power_W"] > iso["power_W"]
+    assert r["wingtip"]["change"]["thrust_N"] == pytest.approx(rot["thrust_N"] - iso["thrust_N"])
+
+
+def test_demo_runs_the_wingtip_case(tmp_path, capsys):
+    from coaxprop.demo import run_wingtip_demo
+
+    run_wingtip_demo(str(tmp_path))
+    out = capsys.readouterr().out
+    assert "tip vortex (right tip)" in out and "in the vortex vs isolated" in out
+    for f in ("wingtip_8x6.json", "wingtip_8x6_spanwise.png", "wingtip_8x6_speed.png"):
+        assert (tmp_path / f).stat().st_size > 0

@@ -52,7 +52,7 @@ def _eta_table(t: Table, name: str, value_key: str, positive: bool) -> tuple[np.
         raise CaseError(s.key(value_key), f"must have as many values as eta ({eta.size}) (got {vals.size})")
     if eta[0] != 0.0 or eta[-1] != 1.0 or np.any(np.diff(eta) <= 0.0):
         raise CaseError(s.key("eta"), f"must increase from 0 (root) to 1 (tip) (got {show(eta.tolist())})")
-    if positive and np.any(vals[:-1] <= 0.0) or positive and vals[-1] < 0.0:
+    if positive and (np.any(vals[:-1] <= 0.0) or vals[-1] < 0.0):
         raise CaseError(s.key(value_key), f"chords must be positive (a zero tip chord is allowed) (got {show(vals.tolist())})")
     return eta, vals
 
