@@ -211,7 +211,7 @@ PROPERTY = settings(max_examples=300, derandomize=True, deadline=None,
 @given(element)
 def test_residual_changes_sign_across_the_brackets(e):
     p = _one(e)
-    lower, upper, phi0 = brackets(p)
+    lower, upper, phi0, *_ = brackets(p)
     with np.errstate(all="ignore"):
         fa, fb = residual(lower, p), residual(upper, p)
     assert np.all(np.isfinite(fa)) and np.all(np.isfinite(fb))
@@ -227,7 +227,7 @@ def test_solver_converges_and_residual_vanishes_at_the_root(e):
     p = _one(e)
     s = solve_sections(p)
     assert s.converged.all()
-    lower, upper, _ = brackets(p)
+    lower, upper, *_ = brackets(p)
     assert lower[0] <= s.phi[0] <= upper[0]
     with np.errstate(all="ignore"):
         f = residual(s.phi, p)

@@ -17,7 +17,7 @@ from coaxprop.flow import Environment, FlightState
 from coaxprop.geometry import Blade, trapezoid_weights
 from coaxprop.metrics import figure_of_merit, rotorcraft_coefficients
 from coaxprop.rotor import Rotor
-from coaxprop.solver import RotorSolution, bind_polar, solve
+from coaxprop.solver import RotorSolution, solve
 
 from conftest import DATA
 
@@ -152,7 +152,7 @@ def sections_of(s: RotorSolution) -> Sections:
     b, rotor, env = s.blade, s.rotor, s.environment
     return Sections(r=b.r, chord=b.chord, pitch=b.twist + rotor.collective, ux=s.ux, ut=s.ut,
                     blades=b.blades, radius=b.radius, hub_radius=b.hub_radius,
-                    polar=bind_polar(rotor.polar, b.r / b.radius), density=env.density,
+                    polar=rotor.polar, density=env.density,
                     viscosity=env.viscosity, speed_of_sound=env.speed_of_sound,
                     tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss)
 
@@ -195,12 +195,6 @@ def test_momentum_form_holds_for_a_propeller_in_climb():
     assert float(np.mean(dQ_m @ wr)) == pytest.approx(s.torque, rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (bemt.py _state / api.validity_warnings): the hub station, where F is floored at 1e-12 and "
-    "the root is just cl = 0, keeps a blade induced velocity w = -5.1 m/s (a = 0.63) although its "
-    "annulus mean F w is zero, and "
-    "is flagged as turbulent wake; with 10 sections that is 10 % of the elements and an ordinary "
-    "8 m/s climb is reported as outside the model's validity"))
 def test_ordinary_climb_is_not_reported_as_turbulent_wake():
     case = _harrington_dict(8.0, velocity_m_s=8.0)
     case["rotor"][0]["n_sections"] = 10

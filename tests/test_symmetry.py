@@ -19,7 +19,7 @@ from coaxprop.bemt import Sections, solve_sections
 from coaxprop.cases import load_case
 from coaxprop.flow import FlightState
 from coaxprop.geometry import trapezoid_weights
-from coaxprop.solver import bind_polar, solve
+from coaxprop.solver import solve
 
 from conftest import DATA
 
@@ -78,12 +78,7 @@ def test_axisymmetric_inflow_is_solved_at_one_azimuth_by_default():
 
 
 @pytest.mark.parametrize("n", [
-    pytest.param(1, marks=pytest.mark.xfail(strict=True, reason=(
-        "BUG (solver.integrate): the in-plane hub force and moments are azimuth means of one blade "
-        "position's loads times Nb, so with one azimuth (the default in axial flow) hover reports "
-        "Y = Int dQ/r dr and My = Int r dT dr instead of zero (Harrington demo: Y = 366 N, "
-        "My = 10326 N m)"))),
-    7, 36])
+    1, 7, 36])
 def test_axial_flow_leaves_no_in_plane_hub_load(n):
     rotor = only_rotor(coaxprop.solve_case(harrington_case(azimuths=n)))
     hub = rotor["hub"]
@@ -204,7 +199,7 @@ class AxialSweep:
         p = Sections(r=b.r, chord=b.chord, pitch=b.twist + rotor.collective,
                      ux=np.asarray(V, dtype=float)[:, None], ut=rotor.omega * b.r[None, :],
                      blades=b.blades, radius=b.radius, hub_radius=b.hub_radius,
-                     polar=bind_polar(rotor.polar, b.r / b.radius))
+                     polar=rotor.polar)
         s = solve_sections(p)
         assert s.converged.all()
         return s.dT @ self.weights, s.dQ @ self.weights * rotor.omega, s
@@ -266,7 +261,9 @@ def test_thrust_is_continuous_through_descent_turbulent_wake_and_windmill_brake_
     # the sweep does cross the states it claims to: momentum theory in climb, the empirical
     # turbulent-wake band in descent, and the windmill brake state (the rotor delivers power)
     band = s.turbulent_wake.mean(axis=1)
-    assert band[V > 0.5 * v_h].max() < 0.1 and band[(V < -0.5 * v_h) & (V > -2.0 * v_h)].min() == 1.0
+    # in the band every element is flagged but the tip and hub stations (F floored), which carry
+    # no momentum and are never flagged: 2 of the 30 sections here
+    assert band[V > 0.5 * v_h].max() < 0.1 and band[(V < -0.5 * v_h) & (V > -2.0 * v_h)].min() >= 1.0 - 2.0 / 30
     assert P.max() > 0.0 and P.min() < 0.0
 
 

@@ -43,6 +43,7 @@ from .errors import ConvergenceError
 from .polars import AnalyticPolar
 
 F_FLOOR = 1e-12
+TURBULENT_WAKE_MIN_F = 1e-6  # elements with less loss factor than this are not flagged (see _solve_flat)
 BAND_EDGE = -2.5  # s = U_z / w_a at a = 0.4, where Buhl's curve leaves momentum theory
 _EPS_END = 1e-9  # bracket ends sit this fraction of pi/2 inside the W = 0 angle
 
@@ -112,6 +113,11 @@ def prandtl_loss(p: Sections, abs_sin_phi):
 
 def loss_exponents(p: Sections):
     """(k_tip, k_hub): F = (2/pi) acos(exp(-k / sin|phi|)) for each; None where not applied."""
+    with np.errstate(over="ignore"):
+        return _loss_exponents(p)
+
+
+def _loss_exponents(p: Sections):
     k_tip = p.blades * np.maximum(p.radius - p.r, 0.0) / (2.0 * p.r) if p.tip_loss else None
     k_hub = (p.blades * np.maximum(p.r - p.hub_radius, 0.0) / (2.0 * p.hub_radius)
              if p.hub_loss and p.hub_radius > 0.0 else None)
@@ -373,6 +379,9 @@ def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None, compiled=Fal
         dT = kk * (cl * cos - cd * sin)
         dQ = kk * (cl * sin + cd * cos) * fp.r
     converged = ok & bracketed & np.isfinite(phi) & np.isfinite(dT) & np.isfinite(dQ)
+    # a station at the tip or hub (F floored) carries no momentum: its root is cl = 0 and its
+    # blade induced velocity says nothing about the momentum state, so it is never flagged
+    band = band & (F > TURBULENT_WAKE_MIN_F)
     return dict(phi=phi, alpha=alpha, W=W, w=w, cl=cl, cd=cd, F=F, q=q, reynolds=reynolds, mach=mach,
                 dT=dT, dQ=dQ, turbulent_wake=band, converged=converged)
 

@@ -126,6 +126,10 @@ def summary_table(result: dict) -> str:
         lines.append(f"coaxial: CT {c['CT']:.5e}, CP {c['CP']:.5e} (one disk), r_c {c['r_c_R']:.4f} R, "
                      f"upper thrust share {c['thrust_share_upper']:.3f}, eta_c {eta}, "
                      f"FM (Leishman-Ananthan, kappa_int {c['kappa_int']}) {fm}, {c['iterations']} iterations")
+    if "wing" in result:  # a propeller behind a wing tip
+        from .wingtip_result import summary_lines
+
+        lines += summary_lines(result)
     for w in result.get("warnings", []):
         lines.append(f"warning: {w}")
     return "\n".join(lines)
