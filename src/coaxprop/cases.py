@@ -132,11 +132,14 @@ def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
         raise CaseError(t.key("name"), f"must be a non-empty name without spaces, dots or '=' (got {show(name)})")
     t.path = f"rotor.{name}"
     blades = t.integer("blades", ge=1, le=100)
-    radius = t.number("radius_m", gt=0.0)
+    radius = t.number("radius_m", gt=0.0, le=1000.0)
     hub = t.number("hub_radius_m", 0.0, ge=0.0)
     if hub >= radius:
         raise CaseError(t.key("hub_radius_m"), f"must be less than radius_m = {radius:g} (got {hub:g})")
     rpm = t.number("rpm", gt=0.0, le=1e6)
+    if rpm * math.pi / 30.0 * radius < 1e-3:
+        raise CaseError(t.key("rpm"), f"gives a tip speed below 1 mm/s, which the coefficients cannot be "
+                        f"normalised by (got {rpm:g})")
     rotation = t.string("rotation", "ccw", choices=("ccw", "cw"))
     collective = math.radians(t.number("collective_deg", 0.0, ge=-90.0, le=90.0))
     azimuths = t.integer("azimuths", None, ge=1, le=MAX_AZIMUTHS)
@@ -221,6 +224,9 @@ def check_sections(r, chord, twist, radius, hub, r_key, c_key, t_key, chord_unit
     if np.any(chord <= 0.0):
         i = int(np.argmax(chord <= 0.0))
         raise CaseError(c_key, f"chords must be positive, section {i} (got {chord[i] / chord_unit:g})")
+    if np.any(chord > radius):
+        i = int(np.argmax(chord > radius))
+        raise CaseError(c_key, f"chords must not exceed the tip radius, section {i} (got {chord[i] / chord_unit:g})")
     if np.any(np.abs(twist) > 90.0):
         i = int(np.argmax(np.abs(twist) > 90.0))
         raise CaseError(t_key, f"twist must lie within +-90 deg, section {i} (got {twist[i]:g})")

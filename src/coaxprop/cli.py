@@ -15,8 +15,7 @@ from .errors import CaseError, ConvergenceError
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line and exit 2, like every other bad input
-        self.print_usage(sys.stderr)
-        print(f"error: arguments: {message}", file=sys.stderr)
+        print(f"error: arguments: {message} (see '{self.prog} --help')", file=sys.stderr)
         sys.exit(2)
 
 
