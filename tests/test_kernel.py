@@ -1,0 +1,49 @@
+"""The compiled kernel (kernel.py, Numba) and the NumPy reference path find the same roots."""
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from coaxprop import kernel
+from coaxprop.bemt import Sections, solve_sections
+from coaxprop.polars import AnalyticPolar
+
+pytestmark = pytest.mark.skipif(not kernel.available(), reason="Numba is not installed")
+
+
+def both(p: Sections):
+    kernel.set_mode("numpy")
+    try:
+        ref = solve_sections(p)
+    finally:
+        kernel.set_mode("auto")
+    return ref, solve_sections(p)
+
+
+@settings(max_examples=60, derandomize=True, deadline=None)
+@given(ux=st.floats(-60.0, 60.0), omega_r=st.floats(5.0, 250.0), pitch=st.floats(-20.0, 60.0),
+       r=st.floats(0.12, 1.0), blades=st.integers(1, 8), cl_max=st.floats(0.6, 1.6),
+       alpha0=st.floats(-6.0, 2.0), hub=st.booleans())
+def test_compiled_and_numpy_roots_agree_in_every_flow_state(ux, omega_r, pitch, r, blades, cl_max, alpha0, hub):
+    polar = AnalyticPolar(cl_alpha=5.9, alpha0=np.radians(alpha0), cl_max=cl_max, cl_min=-0.8 * cl_max,
+                          cd0=0.012, cd1=0.0, cd2=0.9, cd_max=1.3)
+    R = 0.5
+    radii = np.linspace(0.1 * R if hub else 0.05 * R, R, 12)
+    x = radii / R
+    p = Sections(r=radii, chord=0.08 * R * (1.2 - 0.5 * x), pitch=np.radians(pitch) / np.maximum(x, 0.3),
+                 ux=np.full(12, ux), ut=omega_r * x + 0.0, blades=blades, radius=R,
+                 hub_radius=0.1 * R if hub else 0.0, polar=polar)
+    ref, fast = both(p)
+    assert ref.converged.all() and fast.converged.all()
+    # both iterate to the same 1e-12 rad tolerance from the same brackets: the roots agree to it
+    np.testing.assert_allclose(fast.phi, ref.phi, rtol=0.0, atol=2e-12)
+    np.testing.assert_allclose(fast.dT, ref.dT, rtol=1e-9, atol=1e-9 * np.abs(ref.dT).max())
+
+
+def test_compiled_kernel_accepts_a_warm_start_and_finds_the_same_root():
+    polar = AnalyticPolar(5.73, 0.0, 1.4, -1.4, 0.011, 0.0, 1.0)
+    r = np.linspace(0.5, 3.81, 30)
+    p = Sections(r=r, chord=np.full(30, 0.2), pitch=np.full(30, np.radians(10.0)), ux=np.zeros(30),
+                 ut=40.0 * r, blades=2, radius=3.81, hub_radius=0.5, polar=polar)
+    cold = solve_sections(p)
+    warm = solve_sections(p, phi_guess=cold.phi + 1e-4)
+    np.testing.assert_allclose(warm.phi, cold.phi, rtol=0.0, atol=2e-12)
