@@ -285,6 +285,7 @@ def parse_coaxial(t: Table, names: set) -> CoaxialCase:
         tolerance=t.number("tolerance", 1e-10, ge=1e-14, le=1e-3),
         max_iterations=t.integer("max_iterations", 200, ge=1, le=10000),
         relaxation=t.number("relaxation", 1.0, gt=0.0, le=1.0),
+        coupling=t.boolean("coupling", True),
     )
     total_CT = t.number("total_CT", None, gt=0.0, lt=0.1)
     t.finish()

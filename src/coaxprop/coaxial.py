@@ -17,7 +17,9 @@ Named options (defaults after METHOD.md, the reasons in docs/coaxial.md):
 - swirl = "angular_momentum" (2 sqrt(A/A_c) times the disk swirl) | "seed" (A/A_c) | "none";
 - lower_on_upper = "radial" (vortex cylinder with its radial variation) | "on_axis" (the seed's
   on-axis value over the whole disk) | "none";
-- r_c from Landgrebe, or given as wake_contraction_r_R.
+- r_c from Landgrebe, or given as wake_contraction_r_R;
+- coupling = False removes both fields (each rotor then solves exactly as it would alone; the
+  trim and r_c, which the wake would have, are still computed): the reference for interference.
 Oblique flight: the contracted wake is carried in the disk plane by the freestream's in-plane
 component for the wake age psi_w / Omega (a rigidly skewed wake); the lower rotor then sees the
 slipstream on an offset circle, and the double section at r_c applies only when the offset is 0.
@@ -60,6 +62,7 @@ class CoaxialOptions:
     tolerance: float = 1e-10
     max_iterations: int = 200
     relaxation: float = 1.0
+    coupling: bool = True  # False: no field from either rotor acts on the other
 
 
 @dataclass(frozen=True)
@@ -288,11 +291,12 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
                                "lower_torque_Nm", "upper_collective_deg", "lower_collective_deg",
                                "upper_rpm", "lower_rpm")}
     for it in range(1, options.max_iterations + 1):
-        up_field = lower_induction_field(U_lz0, lower.radius, options)
-        su = solve(upper, state, environment, [up_field, *extra_fields])
+        up_field = lower_induction_field(U_lz0 if options.coupling else 0.0, lower.radius, options)
+        su = solve(upper, state, environment, [up_field, *extra_fields] if options.coupling else extra_fields)
         con = wake_contraction(su, options)
         offset = wake_offset(su, con)
-        sl = solve(lower, state, environment, [slipstream_field(su, lower, con, options, offset), *extra_fields])
+        slip = [slipstream_field(su, lower, con, options, offset)] if options.coupling else []
+        sl = solve(lower, state, environment, [*slip, *extra_fields])
         U_new = mean_induced_axial(sl)
         h = history
         h["r_c_R"].append(con.r_c_R), h["U_uzadd_m_s"].append(float(np.ravel(up_field(np.zeros(1), np.zeros(1))[0])[0]))

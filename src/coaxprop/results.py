@@ -94,7 +94,8 @@ def coaxial_result(c) -> dict:
             "lower_mean_induced_m_s": c.lower_mean_induced,
             "options": {"slipstream": o.slipstream, "swirl": o.swirl, "lower_on_upper": o.lower_on_upper,
                         "wake_contraction": "given" if o.r_c_R is not None else "landgrebe",
-                        "trim": o.trim, "trim_by": o.trim_by, "thrust_N": o.thrust, "tolerance": o.tolerance},
+                        "trim": o.trim, "trim_by": o.trim_by, "thrust_N": o.thrust, "tolerance": o.tolerance,
+                        "coupling": o.coupling},
             "history": c.history}
 
 
