@@ -316,6 +316,7 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
             return CoaxialSolution(upper=su, lower=sl, options=options, contraction=con, wake_offset=offset,
                                    lower_mean_induced=U_new, iterations=it, history=history)
         r_c = con.r_c_R
+        U_change = abs(U_new - U_lz0)
         U_lz0 = U_lz0 + options.relaxation * (U_new - U_lz0)
         if trim.active and not trimmed:
             x = trim.values(upper, lower)
@@ -332,7 +333,7 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
     raise ConvergenceError(
         f"coaxial iteration did not converge in {options.max_iterations} iterations: last change in r_c/R "
         f"{abs(history['r_c_R'][-1] - history['r_c_R'][-2]) if len(history['r_c_R']) > 1 else float('nan'):.3g}, "
-        f"in U_lz0 {abs(U_new - U_lz0):.3g} m/s; torques {history['upper_torque_Nm'][-1]:.6g} / "
+        f"in U_lz0 {U_change:.3g} m/s; torques {history['upper_torque_Nm'][-1]:.6g} / "
         f"{history['lower_torque_Nm'][-1]:.6g} N m, thrust {history['upper_thrust_N'][-1] + history['lower_thrust_N'][-1]:.6g} N")
 
 
