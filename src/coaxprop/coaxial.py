@@ -45,6 +45,14 @@ LOWER_ON_UPPER = ("radial", "on_axis", "none")
 TRIMS = ("none", "torque")
 TRIM_BY = ("collective", "rpm")
 KAPPA_INT = {"torque": 1.2657, "none": 1.2808}  # Leishman & Ananthan's interference factors
+# A trim whose largest scaled residual stays above TRIM_STALL_FLOOR and has not fallen by
+# TRIM_STALL_GAIN (relative) over TRIM_STALL_ITERATIONS outer iterations is refused as unreachable:
+# past the pair's maximum thrust (blade stall) the secant steps cycle without ever reaching the
+# variables' limits. A feasible trim gains orders of magnitude in that many iterations; within
+# the floor a relaxed coupling may hold the residual for a while, so only the far-off count.
+TRIM_STALL_ITERATIONS = 20
+TRIM_STALL_GAIN = 1e-3
+TRIM_STALL_FLOOR = 1e-2
 
 
 @dataclass(frozen=True)
@@ -197,6 +205,8 @@ class _Trim:
         self.jacobian = None
         self.last = None
         self.stuck = 0
+        self.best = (math.inf, None)  # (largest scaled residual, description) closest to the trim
+        self.since_best = 0
         if self.active:
             self.jacobian = self._initial_jacobian(upper, lower, state, env)
 
@@ -271,6 +281,17 @@ class _Trim:
         limit = np.full(dx.shape, 0.3 * x.mean() if self.by_rpm else math.radians(5.0))
         return x + np.clip(dx, -np.abs(limit), np.abs(limit))
 
+    def stalled(self, g, su: RotorSolution, sl: RotorSolution) -> bool:
+        """True when the trim, still more than TRIM_STALL_FLOOR away, has made no progress for
+        TRIM_STALL_ITERATIONS iterations (the constants above)."""
+        size = float(np.max(np.abs(g) / self.scale(su, sl)))
+        if size < (1.0 - TRIM_STALL_GAIN) * self.best[0]:
+            self.best = (size, f"thrust {su.thrust + sl.thrust:.5g} N, torques {su.torque:.5g} / {sl.torque:.5g} N m")
+            self.since_best = 0
+        else:
+            self.since_best = self.since_best + 1 if size > TRIM_STALL_FLOOR else 0
+        return self.since_best >= TRIM_STALL_ITERATIONS
+
     def bounded(self, x):
         if self.by_rpm:
             return np.clip(x, 1.0, 1e6)
@@ -319,6 +340,11 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
         U_change = abs(U_new - U_lz0)
         U_lz0 = U_lz0 + options.relaxation * (U_new - U_lz0)
         if trim.active and not trimmed:
+            if trim.stalled(g, su, sl):
+                what, need = (("thrust_N", f"; the required {options.thrust:.5g} N is likely more than the "
+                               "pair can give") if options.thrust is not None else ("trim", ""))
+                raise CaseError(f"coaxial.{what}", f"the trim cannot be reached: no progress in "
+                                f"{TRIM_STALL_ITERATIONS} iterations (closest: {trim.best[1]}{need})")
             x = trim.values(upper, lower)
             x_new = trim.step(x, g)
             x_b = trim.bounded(x_new)
