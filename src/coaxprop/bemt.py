@@ -119,7 +119,7 @@ def loss_exponents(p: Sections):
 def _loss(k, abs_sin_phi):
     k_tip, k_hub = k
     inv = 1.0 / np.maximum(abs_sin_phi, 1e-300)
-    F = 1.0
+    F = np.ones(np.shape(abs_sin_phi))  # no loss applied: F = 1 on every element
     if k_tip is not None:
         F = np.arccos(np.exp(-k_tip * inv))
     if k_hub is not None:
