@@ -248,7 +248,7 @@ def test_annulus_mean_slipstream_is_continuous_at_r_c_and_the_blade_value_steps(
         assert pair.size == 2 and sl.blade.r[pair[0]] == sl.blade.r[pair[1]] == c.contraction.r_c_R * upper.radius
         dT_in, dT_out = sl.dT_dr[pair]
         if slipstream == "annulus_mean":
-            assert abs(dT_in - dT_out) < 1e-6 * dT_out  # the tip's F = 1e-12 floor, and the 1e-9 R offset
+            assert abs(dT_in - dT_out) < 1e-6 * dT_out  # 1e-8 found: the inner copy sits 1e-9 R inside r_c
         else:
             assert dT_in < 0.0 < dT_out
 
