@@ -39,7 +39,7 @@ def coaxial_options(case: Case, upper: Rotor) -> CoaxialOptions:
         return c.options
     R, omega = upper.radius, upper.omega
     thrust = c.total_CT * case.environment.density * math.pi * R**2 * (omega * R) ** 2
-    return replace(c.options, thrust=thrust)
+    return replace(c.options, thrust=thrust, thrust_key="total_CT")
 
 
 def solve_case_objects(case: Case):

@@ -76,6 +76,10 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
     coaxial = None
     if coax_t is not None:
         coaxial = parse_coaxial(coax_t, names)
+        lower_raw = next(raw for raw in rotors_raw if raw.get("name") == coaxial.lower)
+        if "mount" in lower_raw:
+            raise CaseError(f"rotor.{coaxial.lower}.mount", "the lower rotor of a coaxial pair sits on the upper "
+                            "rotor's axis, coaxial.spacing_m downstream: give the mount on the upper rotor only")
     wing_t = top.table("wing", None)
     wing = None
     if wing_t is not None:  # a wing whose tip vortex reaches one of the rotors (wing_case.py)
@@ -305,6 +309,7 @@ def parse_coaxial(t: Table, names: set) -> CoaxialCase:
         max_iterations=t.integer("max_iterations", 200, ge=1, le=10000),
         relaxation=t.number("relaxation", 1.0, gt=0.0, le=1.0),
         acceleration=t.string("acceleration", "broyden", choices=ACCELERATION),
+        coupling=t.boolean("coupling", True),
     )
     total_CT = t.number("total_CT", None, gt=0.0, lt=0.1)
     t.finish()

@@ -17,7 +17,9 @@ Named options (defaults after METHOD.md, the reasons in docs/coaxial.md):
 - swirl = "angular_momentum" (2 sqrt(A/A_c) times the disk swirl) | "seed" (A/A_c) | "none";
 - lower_on_upper = "radial" (vortex cylinder with its radial variation) | "on_axis" (the seed's
   on-axis value over the whole disk) | "none";
-- r_c from Landgrebe, or given as wake_contraction_r_R.
+- r_c from Landgrebe, or given as wake_contraction_r_R;
+- coupling = False removes both fields (each rotor then solves exactly as it would alone; the
+  trim and r_c, which the wake would have, are still computed): the reference for interference.
 Oblique flight: the contracted wake is carried in the disk plane by the freestream's in-plane
 component for the wake age psi_w / Omega (a rigidly skewed wake); the lower rotor then sees the
 slipstream on an offset circle, and the double section at r_c applies only when the offset is 0.
@@ -44,6 +46,14 @@ TRIMS = ("none", "torque")
 TRIM_BY = ("collective", "rpm")
 ACCELERATION = ("broyden", "none")
 KAPPA_INT = {"torque": 1.2657, "none": 1.2808}  # Leishman & Ananthan's interference factors
+# A trim whose largest scaled residual stays above TRIM_STALL_FLOOR and has not fallen by
+# TRIM_STALL_GAIN (relative) over TRIM_STALL_ITERATIONS outer iterations is refused as unreachable:
+# past the pair's maximum thrust (blade stall) the secant steps cycle without ever reaching the
+# variables' limits. A feasible trim gains orders of magnitude in that many iterations; within
+# the floor a relaxed coupling may hold the residual for a while, so only the far-off count.
+TRIM_STALL_ITERATIONS = 20
+TRIM_STALL_GAIN = 1e-3
+TRIM_STALL_FLOOR = 1e-2
 
 
 @dataclass(frozen=True)
@@ -58,10 +68,12 @@ class CoaxialOptions:
     trim: str = "none"  # "none" | "torque"
     trim_by: str = "collective"  # "collective" | "rpm"
     thrust: float | None = None  # required total thrust [N] (trims both rotors), or None
+    thrust_key: str = "thrust_N"  # the case key the required thrust came from (for errors)
     tolerance: float = 1e-10
     max_iterations: int = 200
     relaxation: float = 1.0  # under-relaxation of U_lz0 (acceleration = "none" only)
     acceleration: str = "broyden"  # "broyden" | "none"
+    coupling: bool = True  # False: no field from either rotor acts on the other
 
 
 @dataclass(frozen=True)
@@ -100,12 +112,18 @@ def mean_induced_axial(s: RotorSolution) -> float:
     return float(np.trapezoid(wz * r, r) / np.trapezoid(r, r))
 
 
-def wake_contraction(upper: RotorSolution, options: CoaxialOptions) -> Contraction:
-    """r_c / R_u at the lower plane and the wake age psi_w (Landgrebe, wake.py)."""
+def wake_contraction(upper: RotorSolution, options: CoaxialOptions, provisional: bool = False) -> Contraction:
+    """r_c / R_u at the lower plane and the wake age psi_w (Landgrebe, wake.py).
+
+    The prescribed wake needs a thrusting upper rotor. provisional=True (a pass of a trim that is
+    still moving the rotors) stands in an uncontracted wake (r_c = R, no skew) for one without
+    thrust, so the trim can pass through such states; a converged pair must have thrust."""
     rotor = upper.rotor
     R, omega = rotor.radius, rotor.omega
     CT = upper.thrust / (upper.environment.density * math.pi * R**2 * (omega * R) ** 2)
     if not CT > 0.0:
+        if provisional:
+            return Contraction(r_c_R=1.0, psi_w=0.0, provisional=True)
         raise CaseError(f"rotor.{rotor.name}", f"the upper rotor of a coaxial pair must produce thrust for "
                         f"the prescribed wake model (got CT = {CT:.3g})")
     climb = float(upper.freestream[2]) / (omega * R)
@@ -212,6 +230,9 @@ class _Trim:
         self.jacobian = None
         self.last = None
         self.stuck = 0
+        self.max_rpm = min(env.speed_of_sound / r.radius * 30.0 / math.pi for r in (upper, lower))
+        self.best = (math.inf, None)  # (largest scaled residual, description) closest to the trim
+        self.since_best = 0
 
     def values(self, upper: Rotor, lower: Rotor) -> np.ndarray:
         get = (lambda r: r.rpm) if self.by_rpm else (lambda r: r.collective)
@@ -293,9 +314,21 @@ class _Trim:
         limit = 0.3 * np.abs(x) if self.by_rpm else np.full(np.shape(dx), math.radians(5.0))
         return x + np.clip(dx, -limit, limit)
 
+    def stalled(self, g, su: RotorSolution, sl: RotorSolution) -> bool:
+        """True when the trim, still more than TRIM_STALL_FLOOR away, has made no progress for
+        TRIM_STALL_ITERATIONS iterations (the constants above)."""
+        size = float(np.max(np.abs(g) / self.scale(su, sl)))
+        if size < (1.0 - TRIM_STALL_GAIN) * self.best[0]:
+            self.best = (size, f"thrust {su.thrust + sl.thrust:.5g} N, torques {su.torque:.5g} / {sl.torque:.5g} N m")
+            self.since_best = 0
+        else:
+            self.since_best = self.since_best + 1 if size > TRIM_STALL_FLOOR else 0
+        return self.since_best >= TRIM_STALL_ITERATIONS
+
     def bounded(self, x):
+        """Collectives within -30..60 deg; rpm up to a sonic tip speed."""
         if self.by_rpm:
-            return np.clip(x, 1.0, 1e6)
+            return np.clip(x, 1.0, self.max_rpm)
         return np.clip(x, math.radians(-30.0), math.radians(60.0))
 
 
@@ -323,18 +356,22 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
     jac = None
     last = None
     for it in range(1, options.max_iterations + 1):
-        up_fields = [lower_induction_field(U_lz0, lower.radius, options), *extra_fields]
-        su = solve(upper, state, environment, up_fields, guess=su)
-        con = wake_contraction(su, options)
+        up_field = lower_induction_field(U_lz0 if options.coupling else 0.0, lower.radius, options)
+        up_fields = [up_field, *extra_fields] if options.coupling else list(extra_fields)
+        # the warm start changes a root's last bits only; uncoupled, each rotor is solved as it
+        # would be alone, bit for bit (the reference for interference)
+        warm = options.coupling
+        su = solve(upper, state, environment, up_fields, guess=su if warm else None)
+        con = wake_contraction(su, options, provisional=trim.active)
         offset = wake_offset(su, con)
-        low_fields = [slipstream_field(su, lower, con, options, offset), *extra_fields]
-        sl = solve(lower, state, environment, low_fields, guess=sl)
+        slip = [slipstream_field(su, lower, con, options, offset)] if options.coupling else []
+        low_fields = [*slip, *extra_fields]
+        sl = solve(lower, state, environment, low_fields, guess=sl if warm else None)
         U_new = mean_induced_axial(sl)
-        up_field = up_fields[0]
         if trim.active and trim.jacobian is None:
             trim.initialise(upper, lower, su, sl, up_fields, low_fields, state, environment)
         _record(history, con, up_field, su, sl, upper, lower)
-        coupled = (r_c is not None and abs(con.r_c_R - r_c) < options.tolerance
+        coupled = (not con.provisional and r_c is not None and abs(con.r_c_R - r_c) < options.tolerance
                    and abs(U_new - U_lz0) < options.tolerance * tip_speed)
         g = trim.residuals(su, sl) if trim.active else np.zeros(0)
         trimmed = not trim.active or bool(np.all(np.abs(g) <= 1e-9 * trim.scale(su, sl)))
@@ -342,6 +379,12 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
             return CoaxialSolution(upper=su, lower=sl, options=options, contraction=con, wake_offset=offset,
                                    lower_mean_induced=U_new, iterations=it, history=history)
         r_c = con.r_c_R
+        U_change = abs(U_new - U_lz0)
+        if trim.active and not trimmed and trim.stalled(g, su, sl):
+            what, need = ((options.thrust_key, f"; the required {options.thrust:.5g} N is likely more than the "
+                           "pair can give") if options.thrust is not None else ("trim", ""))
+            raise CaseError(f"coaxial.{what}", f"the trim cannot be reached: no progress in "
+                            f"{TRIM_STALL_ITERATIONS} iterations (closest: {trim.best[1]}{need})")
         x = trim.values(upper, lower) if trim.active else np.zeros(0)
         if joint:
             # scaled unknowns and residuals: U / (Omega R); trim residuals over their scales
@@ -373,7 +416,7 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
     raise ConvergenceError(
         f"coaxial iteration did not converge in {options.max_iterations} iterations: last change in r_c/R "
         f"{abs(history['r_c_R'][-1] - history['r_c_R'][-2]) if len(history['r_c_R']) > 1 else float('nan'):.3g}, "
-        f"in U_lz0 {abs(U_new - U_lz0):.3g} m/s; torques {history['upper_torque_Nm'][-1]:.6g} / "
+        f"in U_lz0 {U_change:.3g} m/s; torques {history['upper_torque_Nm'][-1]:.6g} / "
         f"{history['lower_torque_Nm'][-1]:.6g} N m, thrust {history['upper_thrust_N'][-1] + history['lower_thrust_N'][-1]:.6g} N")
 
 
@@ -392,7 +435,7 @@ def _apply_trim(trim, upper, lower, x, x_new, options, su, sl):
     x_b = trim.bounded(x_new)
     trim.stuck = trim.stuck + 1 if np.any(x_b != x_new) else 0
     if trim.stuck >= 8:
-        what = "thrust_N" if options.thrust is not None else "trim"
+        what = options.thrust_key if options.thrust is not None else "trim"
         shown = x_b if trim.by_rpm else np.degrees(x_b)
         unit = " rpm" if trim.by_rpm else " deg"
         raise CaseError(f"coaxial.{what}", "the trim cannot be reached: the trim variables run to their limits ("
@@ -426,7 +469,8 @@ def coaxial_metrics(c: CoaxialSolution) -> dict:
     CT, CP = CT_u + CT_l, CP_u + CP_l
     lam = max(float(u.freestream[2]), 0.0) / (omega * R)
     ideal = ideal_induced_power_coefficient(CT_u, lam) + ideal_induced_power_coefficient(CT_l, lam)
-    eta_c = (CT * lam + ideal) / (CT * lam + CP) if CP > 0.0 else None
+    axial = float(np.hypot(u.freestream[0], u.freestream[1])) == 0.0  # eta_c: hover and axial flight only
+    eta_c = (CT * lam + ideal) / (CT * lam + CP) if CP > 0.0 and axial else None
     hover = float(np.linalg.norm(u.freestream)) == 0.0
     kappa = KAPPA_INT["torque" if c.options.trim == "torque" else "none"]
     fm = (kappa * (max(CT_u, 0.0) ** 1.5 + max(CT_l, 0.0) ** 1.5) / (math.sqrt(2.0) * CP)

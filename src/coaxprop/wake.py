@@ -36,6 +36,7 @@ class Contraction:
 
     r_c_R: float
     psi_w: float
+    provisional: bool = False  # a stand-in while a trim passes through a state without thrust
 
 
 def landgrebe_wake_age(CT: float, sigma: float, twist_deg_per_R: float, blades: int, spacing_R: float,
