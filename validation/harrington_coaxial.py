@@ -191,7 +191,9 @@ def histories(case, upper, lower, default):
     untrimmed = replace(base, trim="none", thrust=None)
     runs = [("trimmed (torque, CT = 0.004)", default),
             ("untrimmed at the trimmed collectives", solve_coaxial(fixed_u, fixed_l, untrimmed)),
-            ("untrimmed, relaxation 0.5", solve_coaxial(fixed_u, fixed_l, replace(untrimmed, relaxation=0.5))),
+            ("untrimmed, plain iteration (no acceleration)", solve_coaxial(fixed_u, fixed_l, replace(untrimmed, acceleration="none"))),
+            ("untrimmed, plain iteration, relaxation 0.5",
+             solve_coaxial(fixed_u, fixed_l, replace(untrimmed, acceleration="none", relaxation=0.5))),
             ("seed's choices, trimmed", solve_coaxial(upper, lower, replace(base, slipstream="blade", swirl="seed",
                                                                               lower_on_upper="on_axis")))]
     return runs
