@@ -2,7 +2,7 @@
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 jit = njit(cache=True, nogil=True)
 
@@ -97,70 +97,101 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, p, xtol, ma
 
 
 @jit
+def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, pts):
+    """One element's root (bemt.py: brackets, first guess, narrowed bracket, Chandrupatla); gi is
+    a warm-start angle or NaN; pts a scratch array of 6."""
+    half = 0.5 * math.pi * (1.0 - 1e-9)
+    k_tip = B * max(R - ri, 0.0) / (2.0 * ri) if tip_loss else -1.0
+    k_hub = B * max(ri - Rhub, 0.0) / (2.0 * Rhub) if (hub_loss and Rhub > 0.0) else -1.0
+    phi0 = math.atan2(uxi, uti)
+    V0 = math.hypot(uxi, uti)
+    cl0 = polar_cl(th - phi0, p)
+    positive = cl0 >= 0.0
+    lower = phi0 if positive else phi0 - half
+    upper = phi0 + half if positive else phi0
+    # first guess: the closed-form BEMT linearised about phi0 (bemt.first_guess)
+    a_slope = max((cl0 - polar_cl(th - phi0 - 1e-3, p)) / 1e-3, 0.5)
+    half_bc = 0.5 * B * ci
+    cq = half_bc * cl0
+    d = 0.0
+    for _ in range(4):
+        F = loss(k_tip, k_hub, abs(math.sin(phi0 + d)))
+        k = 4.0 * math.pi * ri * F
+        A, bq = k * math.cos(phi0), k * math.sin(phi0) + half_bc * a_slope
+        disc = bq * bq + 4.0 * A * cq
+        if disc > 0.0 and bq > 0.0:
+            sq = math.sqrt(disc)
+            d = 2.0 * cq / (bq + (sq if cq >= 0.0 else -sq))
+        else:
+            d = cq / max(abs(bq), 1e-30)
+        d = min(max(d, -1.2), 1.2)
+    # candidate points, sorted, clipped into the bracket; keep the sub-interval with the sign change
+    m = 2 if math.isnan(gi) else 6
+    pts[0], pts[1] = phi0 + 0.7 * d, phi0 + 1.4 * d
+    if m == 6:
+        dg = gi - phi0
+        pts[2], pts[3], pts[4], pts[5] = phi0 + 0.99 * dg, phi0 + 0.9999 * dg, phi0 + 1.0001 * dg, phi0 + 1.01 * dg
+    for j in range(m):
+        pts[j] = min(max(pts[j], lower), upper)
+    for j in range(1, m):  # insertion sort of at most six values
+        x = pts[j]
+        k2 = j - 1
+        while k2 >= 0 and pts[k2] > x:
+            pts[k2 + 1] = pts[k2]
+            k2 -= 1
+        pts[k2 + 1] = x
+    a, fa = lower, np.nan
+    if positive:
+        fa = -0.5 * B * ci * cl0 * V0
+    b, fb = upper, np.nan
+    if not positive:
+        fb = -0.5 * B * ci * cl0 * V0
+    found = False
+    for j in range(m):
+        fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+        if fj >= 0.0:
+            b, fb = pts[j], fj
+            found = True
+            break
+        a, fa = pts[j], fj
+    if not found:
+        b = upper
+        if positive:
+            fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+    if a == lower and not positive:
+        fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+    good = (fa <= 0.0 and fb >= 0.0) and math.isfinite(fa) and math.isfinite(fb)
+    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, p, xtol, maxiter)
+    return x, conv and good
+
+
+@jit
 def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, guess):
+    """Every element's root, one after another (small problems)."""
     n = r.size
     phi = np.empty(n)
     ok = np.empty(n, dtype=np.bool_)
-    half = 0.5 * math.pi * (1.0 - 1e-9)
+    pts = np.empty(6)
     for i in range(n):
-        ri, ci, th, uxi, uti = r[i], chord[i], pitch[i], ux[i], ut[i]
-        k_tip = B * max(R - ri, 0.0) / (2.0 * ri) if tip_loss else -1.0
-        k_hub = B * max(ri - Rhub, 0.0) / (2.0 * Rhub) if (hub_loss and Rhub > 0.0) else -1.0
-        phi0 = math.atan2(uxi, uti)
-        V0 = math.hypot(uxi, uti)
-        cl0 = polar_cl(th - phi0, p)
-        positive = cl0 >= 0.0
-        lower = phi0 if positive else phi0 - half
-        upper = phi0 + half if positive else phi0
-        # first guess: the closed-form BEMT linearised about phi0 (bemt.first_guess)
-        a_slope = max((cl0 - polar_cl(th - phi0 - 1e-3, p)) / 1e-3, 0.5)
-        half_bc = 0.5 * B * ci
-        cq = half_bc * cl0
-        d = 0.0
-        for _ in range(4):
-            F = loss(k_tip, k_hub, abs(math.sin(phi0 + d)))
-            k = 4.0 * math.pi * ri * F
-            A, bq = k * math.cos(phi0), k * math.sin(phi0) + half_bc * a_slope
-            disc = bq * bq + 4.0 * A * cq
-            if disc > 0.0 and bq > 0.0:
-                sq = math.sqrt(disc)
-                d = 2.0 * cq / (bq + (sq if cq >= 0.0 else -sq))
-            else:
-                d = cq / max(abs(bq), 1e-30)
-            d = min(max(d, -1.2), 1.2)
-        # candidate points, sorted, clipped into the bracket; keep the sub-interval with the sign change
-        m = 2 if guess.size == 0 else 6
-        pts = np.empty(m)
-        pts[0], pts[1] = phi0 + 0.7 * d, phi0 + 1.4 * d
-        if m == 6:
-            dg = guess[i] - phi0
-            pts[2], pts[3], pts[4], pts[5] = (phi0 + 0.99 * dg, phi0 + 0.9999 * dg, phi0 + 1.0001 * dg,
-                                              phi0 + 1.01 * dg)
-        for j in range(m):
-            pts[j] = min(max(pts[j], lower), upper)
-        pts.sort()
-        a, fa = lower, np.nan
-        if positive:
-            fa = -0.5 * B * ci * cl0 * V0
-        b, fb = upper, np.nan
-        if not positive:
-            fb = -0.5 * B * ci * cl0 * V0
-        found = False
-        for j in range(m):
-            fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
-            if fj >= 0.0:
-                b, fb = pts[j], fj
-                found = True
-                break
-            a, fa = pts[j], fj
-        if not found:
-            b = upper
-            if positive:
-                fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
-        if a == lower and not positive:
-            fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
-        good = (fa <= 0.0 and fb >= 0.0) and math.isfinite(fa) and math.isfinite(fb)
-        x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, p, xtol, maxiter)
-        phi[i] = x
-        ok[i] = conv and good
+        gi = guess[i] if guess.size == n else np.nan
+        phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss, hub_loss,
+                                  p, xtol, maxiter, pts)
+    return phi, ok
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, guess):
+    """Every element's root, spread over the cores in blocks (large problems); the same roots as
+    solve, bit for bit (each element's iteration is independent of the others)."""
+    n = r.size
+    phi = np.empty(n)
+    ok = np.empty(n, dtype=np.bool_)
+    block = 4096
+    n_blocks = (n + block - 1) // block
+    for ib in prange(n_blocks):
+        pts = np.empty(6)
+        for i in range(ib * block, min(n, (ib + 1) * block)):
+            gi = guess[i] if guess.size == n else np.nan
+            phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss,
+                                      hub_loss, p, xtol, maxiter, pts)
     return phi, ok

@@ -340,9 +340,9 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100, phi_gue
     guess = None
     if phi_guess is not None and np.shape(phi_guess) == shape:
         guess = np.ravel(phi_guess)
-    if n <= CHUNK:
-        # small problems: the compiled kernel where it applies (it gives the same roots); large
-        # ones: NumPy's vectorised loops are faster per element than compiled scalar code
+    if n <= CHUNK or (type(p.polar) is AnalyticPolar and kernel.available()):
+        # the compiled kernel where it applies (it gives the same roots, on all cores for large
+        # problems); else NumPy in chunks
         out = _solve_flat(fp, p.polar, xtol, maxiter, guess, compiled=True)
     else:
         parts = [_solve_flat(subset(fp, p.polar, slice(i, i + CHUNK)), p.polar, xtol, maxiter,

@@ -37,17 +37,22 @@ def available() -> bool:
         try:
             from . import _numba_kernel
 
-            _compiled = _numba_kernel.solve
+            _compiled = (_numba_kernel.solve, _numba_kernel.solve_parallel)
         except Exception:  # no Numba, or it cannot compile here: the NumPy path does the work
             _compiled = None
     return _compiled is not None
 
 
+PARALLEL_ABOVE = 20000  # elements from which the roots are found on all cores
+
+
 def solve_roots(r, chord, pitch, ux, ut, blades, radius, hub_radius, tip_loss, hub_loss, polar, xtol,
                 maxiter, phi_guess=None):
-    """Roots phi [rad] and convergence flags of flat element arrays (bemt.py's problem)."""
+    """Roots phi [rad] and convergence flags of flat element arrays (bemt.py's problem); large
+    problems are spread over the cores (the same roots, bit for bit)."""
     guess = np.empty(0) if phi_guess is None else np.ascontiguousarray(phi_guess, dtype=float)
     params = np.array([polar.cl_alpha, polar.alpha0, polar.cl_max, polar.cl_min, polar.cd0, polar.cd1,
                        polar.cd2, polar.cd_max], dtype=float)
-    return _compiled(r, chord, pitch, ux, ut, float(blades), float(radius), float(hub_radius),
+    fn = _compiled[1] if r.size > PARALLEL_ABOVE else _compiled[0]
+    return fn(r, chord, pitch, ux, ut, float(blades), float(radius), float(hub_radius),
                      bool(tip_loss), bool(hub_loss), params, float(xtol), int(maxiter), guess)
