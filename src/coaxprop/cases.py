@@ -13,7 +13,7 @@ from .errors import CaseError
 from .flow import Environment, FlightState, Mount, tilt_axis
 from .formats.geometry_files import read_geometry_file
 from .geometry import Blade, with_sections
-from .polars import AnalyticPolar, viterna_cd_max
+from .airfoil_cases import AirfoilContext, case_speed, parse_blade_polar
 from .rotor import Rotor
 from .validate import Table, show
 
@@ -63,7 +63,7 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
         raise CaseError("rotor", f"must be one or more [[rotor]] tables (got {show(rotors_raw)})")
     rotors, names = [], set()
     for i, raw in enumerate(rotors_raw):
-        rotor = parse_rotor(raw, i, base_dir)
+        rotor = parse_rotor(raw, i, base_dir, flight=flight, environment=environment)
         if rotor.name in names:
             raise CaseError(f"rotor[{i}].name", f"names must be unique (got {show(rotor.name)} twice)")
         names.add(rotor.name)
@@ -115,7 +115,8 @@ def parse_mount(t: Table) -> Mount:
     return Mount(position=position, axis=axis / np.linalg.norm(axis))
 
 
-def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
+def parse_rotor(raw: Any, index: int, base_dir: str, flight: FlightState | None = None,
+                environment: Environment | None = None) -> Rotor:
     t = Table(raw, f"rotor[{index}]")
     name = t.string("name", f"rotor{index + 1}")
     if not name.strip() or any(c in name for c in ".=\n\t "):
@@ -131,7 +132,7 @@ def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
     collective = math.radians(t.number("collective_deg", 0.0, ge=-90.0, le=90.0))
     azimuths = t.integer("azimuths", None, ge=1, le=MAX_AZIMUTHS)
     blade = parse_geometry(t, blades, radius, hub, base_dir)
-    polar = parse_airfoil(t, blade)
+    polar = parse_airfoil(t, blade, base_dir, rpm, flight, environment)
     mount_t = t.table("mount", None)
     mount = parse_mount(mount_t) if mount_t is not None else Mount()
     tip_loss = t.boolean("tip_loss", True)
@@ -212,41 +213,13 @@ def check_sections(r, chord, twist, radius, hub, r_key, c_key):
         raise CaseError(r_key.rsplit(".", 1)[0] + ".twist_deg", f"twist must lie within +-90 deg, section {i} (got {twist[i]:g})")
 
 
-def parse_airfoil(t: Table, blade: Blade):
-    v = t.raw("airfoil")
-    key = t.key("airfoil")
-    if isinstance(v, dict):
-        a = Table(v, key)
-        polar = AnalyticPolar(
-            cl_alpha=a.number("cl_alpha_per_rad", gt=0.0),
-            alpha0=math.radians(a.number("alpha0_deg", 0.0, ge=-45.0, le=45.0)),
-            cl_max=a.number("cl_max"),
-            cl_min=a.number("cl_min"),
-            cd0=a.number("cd0", ge=0.0),
-            cd1=a.number("cd1_per_rad", 0.0),
-            cd2=a.number("cd2_per_rad2", 0.0),
-            cd_max=a.number("cd_max_post_stall", viterna_cd_max(blade.aspect_ratio()), gt=0.0, le=3.0),
-        )
-        a.finish()
-        lo, hi = polar.stall_angles
-        if not polar.cl_min < polar.cl_max:
-            raise CaseError(a.key("cl_min"), f"must be less than cl_max = {polar.cl_max:g} (got {polar.cl_min:g})")
-        if not hi > 0.0 or hi >= math.radians(60.0):
-            raise CaseError(a.key("cl_max"), f"the stall angle alpha0 + cl_max / cl_alpha must lie between 0 "
-                            f"and 60 deg (got {math.degrees(hi):.3g} deg)")
-        if not lo < 0.0 or lo <= math.radians(-60.0):
-            raise CaseError(a.key("cl_min"), f"the negative stall angle alpha0 + cl_min / cl_alpha must lie "
-                            f"between -60 and 0 deg (got {math.degrees(lo):.3g} deg)")
-        x = np.linspace(lo, hi, 201)
-        cd = polar.attached_cd(x)
-        if np.any(cd <= 0.0):
-            i = int(np.argmin(cd))
-            raise CaseError(a.key("cd0"), f"cd = cd0 + cd1 alpha + cd2 alpha^2 must stay positive between the "
-                            f"stall angles (got {cd[i]:.3g} at {math.degrees(x[i]):.3g} deg)")
-        return polar
-    if isinstance(v, str):
-        raise CaseError(key, f"airfoil files are not supported yet: give the analytic polar table (got {show(v)})")
-    raise CaseError(key, f"must be an analytic polar table (got {show(v)})")
+def parse_airfoil(t: Table, blade: Blade, base_dir: str = ".", rpm: float | None = None,
+                  flight: FlightState | None = None, environment: Environment | None = None):
+    """The rotor's polar from `airfoil` or `airfoils` (airfoil_cases.py, docs/polars.md): the analytic
+    table, polar files (XFOIL, C81, CSV), NeuralFoil, or airfoil stations blended along the blade."""
+    ctx = AirfoilContext(base_dir=base_dir, blade=blade, rpm=rpm, speed=case_speed(flight, blade.radius),
+                         environment=environment or Environment())
+    return parse_blade_polar(t, ctx)
 
 
 def parse_coaxial(t: Table, names: set) -> dict:

@@ -1,0 +1,77 @@
+"""Several airfoils along a blade: cl and cd blended by radial position (METHOD.md section 4).
+
+Airfoil stations sit at radii r_1 < r_2 < ... < r_n (fractions of R), each with its own polar.
+A section at r between two stations gets
+
+    cl = (1 - s) cl_k(alpha, Re, M) + s cl_{k+1}(alpha, Re, M),   s = (r - r_k) / (r_{k+1} - r_k)
+
+and the same for cd: each airfoil's polar is evaluated at the section's own angle of attack,
+Reynolds and Mach numbers, and the coefficients (never the airfoils' parameters) are blended.
+Inside the first station and outside the last one the nearest station's polar holds. Because the
+solver binds the polar by radius (`at_radii`), sections inserted at run time (double sections at
+a coaxial wake boundary) blend correctly.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class StationPolars:
+    """Airfoil stations along the blade: r_R (increasing) and one polar per station."""
+
+    r_R: np.ndarray
+    polars: tuple
+
+    def weights(self, r_R) -> np.ndarray:
+        """(n_stations, n_sections) blending weights (module docstring); columns sum to 1."""
+        x = np.clip(np.asarray(r_R, dtype=float), self.r_R[0], self.r_R[-1])
+        w = np.zeros((len(self.polars), x.size))
+        for k in range(len(self.polars)):
+            e = np.zeros(len(self.polars))
+            e[k] = 1.0
+            w[k] = np.interp(x, self.r_R, e)
+        return w
+
+    def at_radii(self, r_R) -> "BoundStationPolars":
+        """The polar bound to sections at r_R (the last axis of the solver's arrays)."""
+        w = self.weights(r_R)
+        parts = []
+        for k, polar in enumerate(self.polars):
+            idx = np.nonzero(w[k] > 0.0)[0]
+            if idx.size == 0:
+                continue
+            contiguous = idx[-1] - idx[0] + 1 == idx.size
+            where = slice(int(idx[0]), int(idx[-1]) + 1) if contiguous else idx
+            parts.append((polar, where, w[k, where]))
+        return BoundStationPolars(n_sections=w.shape[1], parts=tuple(parts))
+
+    def __call__(self, alpha, reynolds=None, mach=None):
+        raise TypeError("a polar with several airfoil stations must be bound to the sections first: "
+                        "use polar.at_radii(r_R)(alpha, reynolds, mach)")
+
+
+@dataclass(frozen=True, eq=False)
+class BoundStationPolars:
+    """StationPolars bound to sections: each station's polar evaluated only on the sections it
+    contributes to, weighted and summed."""
+
+    n_sections: int
+    parts: tuple  # (polar, index of sections, weights)
+
+    def __call__(self, alpha, reynolds=None, mach=None):
+        arrays = [np.asarray(alpha, dtype=float)] + [np.asarray(x, dtype=float) for x in (reynolds, mach)
+                                                       if x is not None]
+        shape = np.broadcast_shapes(*(a.shape for a in arrays), (self.n_sections,))
+        alpha = np.broadcast_to(alpha, shape)
+        reynolds = None if reynolds is None else np.broadcast_to(reynolds, shape)
+        mach = None if mach is None else np.broadcast_to(mach, shape)
+        cl, cd = np.zeros(shape), np.zeros(shape)
+        for polar, where, w in self.parts:
+            c_l, c_d = polar(alpha[..., where], None if reynolds is None else reynolds[..., where],
+                             None if mach is None else mach[..., where])
+            cl[..., where] += w * c_l
+            cd[..., where] += w * c_d
+        return cl, cd
