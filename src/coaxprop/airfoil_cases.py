@@ -5,6 +5,7 @@
     airfoil = ["e387_re1e5.txt", "e387_re3e5.txt"]      # XFOIL/CSV files at several Re, interpolated in Re
     airfoil = { file = "table.c81", cd_max_post_stall = 1.3 }                    # file(s) with options
     airfoil = { neuralfoil = "naca4412", n_crit = 9.0, model_size = "xlarge" }   # NeuralFoil polars
+    airfoil = { neuralfoil = "naca0012", xtr_upper = 0.05, xtr_lower = 0.05 }   # ... with transition forced
     airfoil = { neuralfoil_file = "clarky.dat" }        # NeuralFoil on a Selig/Lednicer coordinate file
     airfoils = [ { r_R = 0.2, airfoil = ... }, { r_R = 0.8, airfoil = ... } ]   # stations, blended by radius
 
@@ -154,6 +155,7 @@ def file_polar(files: list, key: str, ctx: AirfoilContext, cd_max: float):
 def parse_neuralfoil(a: Table, kind: str, ctx: AirfoilContext, cd_max: float):
     n_crit = a.number("n_crit", DEFAULT_N_CRIT, gt=0.0, le=20.0)
     model_size = a.string("model_size", DEFAULT_MODEL_SIZE, choices=MODEL_SIZES)
+    xtr = (a.number("xtr_upper", 1.0, ge=0.0, le=1.0), a.number("xtr_lower", 1.0, ge=0.0, le=1.0))
     if a.has("reynolds_range"):
         rr = a.array("reynolds_range", min_length=2)
         if rr.size != 2 or not 0.0 < rr[0] <= rr[1]:
@@ -172,7 +174,8 @@ def parse_neuralfoil(a: Table, kind: str, ctx: AirfoilContext, cd_max: float):
         label, coords = read_coordinates(ctx.path(name), a.key(kind))
         label = label or os.path.basename(name)
     try:
-        return neuralfoil_polar(coords, re_min, re_max, cd_max, n_crit=n_crit, model_size=model_size, name=label)
+        return neuralfoil_polar(coords, re_min, re_max, cd_max, n_crit=n_crit, model_size=model_size, name=label,
+                                xtr=xtr)
     except NeuralFoilUnavailable as e:
         raise CaseError(a.key(kind), f"{e}") from None
 

@@ -18,8 +18,8 @@ What is generated:
   confidence is at least CONFIDENCE_MIN = 0.5 (never narrower than +-MIN_HALF_RANGE_DEG = 6 deg);
   beyond them the table polar's Viterna-Corrigan extrapolation takes over (polar_tables.py).
 
-Cache: one small .npz file per (airfoil shape, Reynolds lattice point, angle grid, n_crit, model
-size, NeuralFoil version) in $COAXPROP_CACHE_DIR or else ~/.cache/coaxprop, under `neuralfoil/`.
+Cache: one small .npz file per (airfoil shape, Reynolds lattice point, angle grid, n_crit, forced
+transition positions, model size, NeuralFoil version) in $COAXPROP_CACHE_DIR or else ~/.cache/coaxprop, under `neuralfoil/`.
 The shape enters the key as its coordinates rounded to 1e-7 chord, so a NACA name and a file with
 the same points share entries. A rotor sweep reuses the lattice points it has already generated,
 and a second run imports neither NeuralFoil nor anything heavy.
@@ -82,17 +82,17 @@ def reynolds_lattice(re_min: float, re_max: float) -> np.ndarray:
     return np.arange(k0, max(k1, k0) + 1)
 
 
-def shape_key(coordinates, n_crit: float, model_size: str) -> str:
+def shape_key(coordinates, n_crit: float, model_size: str, xtr=(1.0, 1.0)) -> str:
     """Cache key of an airfoil shape with its settings (module docstring)."""
     c = np.ascontiguousarray(np.round(np.asarray(coordinates, dtype=float), 7))
     h = hashlib.sha256(c.tobytes())
     settings = {"alpha": [ALPHA_DEG[0], ALPHA_DEG[-1], ALPHA_DEG.size], "n_crit": float(n_crit),
-                "model_size": model_size, "neuralfoil": neuralfoil_version(), "format": CACHE_FORMAT}
+                "xtr": [float(xtr[0]), float(xtr[1])], "model_size": model_size, "neuralfoil": neuralfoil_version(), "format": CACHE_FORMAT}
     h.update(json.dumps(settings, sort_keys=True).encode())
     return h.hexdigest()[:32]
 
 
-def _run_neuralfoil(coordinates, reynolds, n_crit, model_size):
+def _run_neuralfoil(coordinates, reynolds, n_crit, model_size, xtr=(1.0, 1.0)):
     """NeuralFoil on ALPHA_DEG x reynolds: dict of arrays (n_re, n_alpha)."""
     try:
         import neuralfoil  # heavy (imports AeroSandbox): only when a polar must be generated
@@ -100,7 +100,8 @@ def _run_neuralfoil(coordinates, reynolds, n_crit, model_size):
         raise NeuralFoilUnavailable(f"NeuralFoil is not installed ({e}); pip install neuralfoil") from None
     A, R = np.meshgrid(ALPHA_DEG, reynolds)
     out = neuralfoil.get_aero_from_coordinates(np.asarray(coordinates, dtype=float), alpha=A.ravel(), Re=R.ravel(),
-                                               n_crit=n_crit, model_size=model_size)
+                                               n_crit=n_crit, xtr_upper=xtr[0], xtr_lower=xtr[1],
+                                               model_size=model_size)
     shape = A.shape
     return {k: np.asarray(out[v], dtype=float).reshape(shape)
             for k, v in (("cl", "CL"), ("cd", "CD"), ("cm", "CM"), ("confidence", "analysis_confidence"))}
@@ -119,7 +120,7 @@ def _save(path, **arrays):
 
 
 def neuralfoil_data(coordinates, re_min: float, re_max: float, n_crit: float = DEFAULT_N_CRIT,
-                    model_size: str = DEFAULT_MODEL_SIZE, use_cache: bool = True):
+                    model_size: str = DEFAULT_MODEL_SIZE, use_cache: bool = True, xtr=(1.0, 1.0)):
     """Raw NeuralFoil results on ALPHA_DEG x the Reynolds lattice spanning [re_min, re_max]:
     (reynolds (n_re,), dict cl, cd, cm, confidence of arrays (n_re, n_alpha)). Cached per lattice
     point; only the missing points are generated."""
@@ -127,7 +128,7 @@ def neuralfoil_data(coordinates, re_min: float, re_max: float, n_crit: float = D
         raise ValueError(f"model_size must be one of {', '.join(MODEL_SIZES)} (got {model_size!r})")
     ks = reynolds_lattice(re_min, re_max)
     reynolds = 10.0 ** (ks / RE_PER_DECADE)
-    key = shape_key(coordinates, n_crit, model_size)
+    key = shape_key(coordinates, n_crit, model_size, xtr)
     folder = os.path.join(cache_dir(), "neuralfoil")
     paths = [os.path.join(folder, f"{key}_re{k:+04d}.npz") for k in ks]
     rows: list = [None] * len(ks)
@@ -140,7 +141,7 @@ def neuralfoil_data(coordinates, re_min: float, re_max: float, n_crit: float = D
                 rows[i] = None
     missing = [i for i, r in enumerate(rows) if r is None]
     if missing:
-        new = _run_neuralfoil(coordinates, reynolds[missing], n_crit, model_size)
+        new = _run_neuralfoil(coordinates, reynolds[missing], n_crit, model_size, xtr)
         for n, i in enumerate(missing):
             rows[i] = {q: new[q][n] for q in ("cl", "cd", "cm", "confidence")}
             if use_cache:
@@ -165,16 +166,18 @@ def confident_range(confidence) -> slice:
 
 def neuralfoil_polar(coordinates, re_min: float, re_max: float, cd_max: float,
                      n_crit: float = DEFAULT_N_CRIT, model_size: str = DEFAULT_MODEL_SIZE,
-                     name: str = "airfoil", use_cache: bool = True) -> TablePolar:
+                     name: str = "airfoil", use_cache: bool = True, xtr=(1.0, 1.0)) -> TablePolar:
     """A TablePolar over alpha x Re from NeuralFoil for an airfoil shape (module docstring).
 
     coordinates: (N, 2) in Selig order [chords]; re_min, re_max: Reynolds range to cover;
-    cd_max: Viterna CDmax for the extrapolation (1.11 + 0.018 AR)."""
-    reynolds, data = neuralfoil_data(coordinates, re_min, re_max, n_crit, model_size, use_cache)
+    cd_max: Viterna CDmax for the extrapolation (1.11 + 0.018 AR); n_crit: e^n transition
+    amplification (9 = an average wind tunnel, 4-8 a turbulent one); xtr: forced transition
+    positions (upper, lower) [x/c], 1.0 = free transition."""
+    reynolds, data = neuralfoil_data(coordinates, re_min, re_max, n_crit, model_size, use_cache, xtr)
     alpha = np.radians(ALPHA_DEG)
     layers = []
     for i, re in enumerate(reynolds):
         s = confident_range(data["confidence"][i])
         layers.append(PolarLayer(alpha=alpha[s], cl=data["cl"][i, s], cd=data["cd"][i, s], cm=data["cm"][i, s],
                                  reynolds=float(re), mach=0.0))
-    return table_polar(layers, cd_max, source=f"NeuralFoil {model_size} {name} (n_crit {n_crit:g})")
+    return table_polar(layers, cd_max, source=f"NeuralFoil {model_size} {name} (n_crit {n_crit:g}, xtr {xtr[0]:g}/{xtr[1]:g})")

@@ -110,7 +110,9 @@ def pchip_slopes(x, y):
     mean of the neighbouring secants (the interior rule of scipy's PchipInterpolator); the end
     slopes are the end secants (the ends here lie in the periodic padding, never evaluated)."""
     h = np.diff(x)
-    delta = np.diff(y) / h
+    if y.ndim > 1:
+        h = h.reshape((-1,) + (1,) * (y.ndim - 1))
+    delta = np.diff(y, axis=0) / h
     d = np.empty_like(y)
     d[0], d[-1] = delta[0], delta[-1]
     d0, d1, h0, h1 = delta[:-1], delta[1:], h[:-1], h[1:]
@@ -127,6 +129,8 @@ def hermite(x, y, d, xq):
     k = np.clip(np.searchsorted(x, xq, side="right") - 1, 0, x.size - 2)
     h = x[k + 1] - x[k]
     t = (xq - x[k]) / h
+    if y.ndim > 1:
+        h, t = h[:, None], t[:, None]
     y0, y1, m0, m1 = y[k], y[k + 1], d[k] * h, d[k + 1] * h
     t2, t3 = t * t, t * t * t
     value = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1
@@ -155,20 +159,15 @@ def _hermite_coefficients(layer: PolarLayer, cd_max: float, step: float, with_cm
                   for q, m in zip(quantities, model[:len(quantities)])]
     # periodic padding so that the slopes at +-180 deg match
     px = np.concatenate([nodes[-_PAD:] - 2.0 * np.pi, nodes, nodes[:_PAD] + 2.0 * np.pi])
+    v = np.column_stack(values)
+    pv = np.concatenate([v[-_PAD:], v, v[:_PAD]])
     n_int = int(round(2.0 * np.pi / step))
     h = 2.0 * np.pi / n_int
     x = -np.pi + h * np.arange(n_int + 1)
-    coef = np.empty((n_int, 4, len(values)))
-    for q, v in enumerate(values):
-        pv = np.concatenate([v[-_PAD:], v, v[:_PAD]])
-        y, d = hermite(px, pv, pchip_slopes(px, pv), x)
-        d = d * h
-        y0, y1, d0, d1 = y[:-1], y[1:], d[:-1], d[1:]
-        coef[:, 0, q] = y0
-        coef[:, 1, q] = d0
-        coef[:, 2, q] = 3.0 * (y1 - y0) - 2.0 * d0 - d1
-        coef[:, 3, q] = 2.0 * (y0 - y1) + d0 + d1
-    return coef
+    y, d = hermite(px, pv, pchip_slopes(px, pv), x)
+    d = d * h
+    y0, y1, d0, d1 = y[:-1], y[1:], d[:-1], d[1:]
+    return np.stack([y0, d0, 3.0 * (y1 - y0) - 2.0 * d0 - d1, 2.0 * (y0 - y1) + d0 + d1], axis=1)
 
 
 @dataclass(frozen=True, eq=False)
