@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ConvergenceError
+from .swept_sections import swept_coefficients
 
 F_FLOOR = 1e-12
 BAND_EDGE = -2.5  # s = U_z / w_a at a = 0.4, where Buhl's curve leaves momentum theory
@@ -54,6 +55,8 @@ class Sections:
     ux: arriving axial velocity U_z [m/s]; ut: tangential speed Omega r + U_theta [m/s]
     blades, radius [m], hub_radius [m]; polar: cl, cd = polar(alpha, reynolds, mach)
     density [kg/m^3], viscosity [m^2/s], speed_of_sound [m/s]; tip_loss, hub_loss: bool
+    ur: arriving radial velocity U_r [m/s]; sweep: quarter-chord sweep, positive back [rad]
+    (used only where sweep is non-zero: section_polar)
     """
 
     r: np.ndarray
@@ -70,6 +73,8 @@ class Sections:
     speed_of_sound: float = 340.3
     tip_loss: bool = True
     hub_loss: bool = True
+    ur: np.ndarray = 0.0
+    sweep: np.ndarray = 0.0
 
 
 @dataclass(frozen=True)
@@ -124,6 +129,18 @@ def turbulent_wake_g(s):
     return np.where(s <= -1.0, buhl, cubic)
 
 
+def section_polar(p: Sections, alpha, W):
+    """cl, cd, reynolds, mach at angle of attack alpha [rad] and resultant speed W [m/s]: the polar
+    at Re = W c / nu, M = W / a; where any section is swept, simple-sweep theory with the radial
+    velocity (swept_sections.py; Re and Mach are then those of the normal component)."""
+    if np.any(p.sweep):
+        return swept_coefficients(p.polar, alpha, W, p.ur, p.sweep, p.chord, p.viscosity, p.speed_of_sound)
+    reynolds = W * p.chord / p.viscosity
+    mach = W / p.speed_of_sound
+    cl, cd = p.polar(alpha, reynolds, mach)
+    return cl, cd, reynolds, mach
+
+
 def _state(phi, p: Sections):
     """Everything at phi: (W, w, alpha, cl, cd, F, q, band, reynolds, mach)."""
     sin, cos = np.sin(phi), np.cos(phi)
@@ -131,9 +148,7 @@ def _state(phi, p: Sections):
     w = p.ut * sin - p.ux * cos
     alpha = p.pitch - phi
     Wpos = np.maximum(W, 1e-300)
-    reynolds = Wpos * p.chord / p.viscosity
-    mach = Wpos / p.speed_of_sound
-    cl, cd = p.polar(alpha, reynolds, mach)
+    cl, cd, reynolds, mach = section_polar(p, alpha, Wpos)
     abs_sin = np.abs(sin)
     F = prandtl_loss(p, abs_sin)
     wa = w * cos
@@ -155,7 +170,7 @@ def brackets(p: Sections):
     """(lower, upper) angles [rad] that bracket the root of every element, and phi0."""
     phi0 = np.arctan2(p.ux, p.ut)
     V0 = np.hypot(p.ux, p.ut)
-    cl0, _ = p.polar(p.pitch - phi0, V0 * p.chord / p.viscosity, V0 / p.speed_of_sound)
+    cl0 = section_polar(p, p.pitch - phi0, V0)[0]
     half = 0.5 * np.pi * (1.0 - _EPS_END)
     positive = cl0 >= 0.0
     lower = np.where(positive, phi0, phi0 - half)

@@ -20,6 +20,7 @@ from .validate import Table, show
 HUB_TOLERANCE_R = 1e-3  # sections may sit this fraction of R inside the hub radius (r/R rounding)
 MAX_SECTIONS = 2000
 MAX_AZIMUTHS = 3600
+MAX_SWEEP_DEG = 60.0  # simple-sweep theory: |sweep| below this (cos(sweep) >= 0.5)
 
 
 @dataclass(frozen=True)
@@ -156,11 +157,16 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         r = s.array(key_r, min_length=2)
         chord = s.array(key_c, min_length=2)
         twist = s.array("twist_deg", min_length=2)
+        sweep = s.array("sweep_deg", None)  # optional quarter-chord sweep, positive back
         s.finish()
         r_key, c_key = s.key(key_r), s.key(key_c)
-        for k, a in ((c_key, chord), (s.key("twist_deg"), twist)):
-            if a.size != r.size:
+        for k, a in ((c_key, chord), (s.key("twist_deg"), twist), (s.key("sweep_deg"), sweep)):
+            if a is not None and a.size != r.size:
                 raise CaseError(k, f"must have as many values as {key_r} ({r.size}) (got {a.size})")
+        if sweep is not None and np.any(np.abs(sweep) >= MAX_SWEEP_DEG):
+            i = int(np.argmax(np.abs(sweep) >= MAX_SWEEP_DEG))
+            raise CaseError(s.key("sweep_deg"), f"sweep must lie within +-{MAX_SWEEP_DEG:g} deg, section {i} "
+                                                f"(got {sweep[i]:g})")
         r, chord = r * scale, chord * scale
     else:
         path = t.string("geometry_file")
@@ -169,15 +175,18 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         scale = radius if g.units == "r_R" else 1.0
         r, chord, twist = g.r * scale, g.chord * scale, g.twist_deg
         r_key = c_key = t.key("geometry_file")
+        sweep = None
     check_sections(r, chord, twist, radius, hub, r_key, c_key)
-    blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist))
+    blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist),
+                  sweep=None if sweep is None else np.radians(sweep))
     n = t.integer("n_sections", None, ge=2, le=MAX_SECTIONS)
     if n is not None:
         spacing = t.string("spacing", "uniform", choices=("uniform", "cosine"))
         x = np.linspace(0.0, 1.0, n) if spacing == "uniform" else 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, n)))
         new_r = r[0] + (r[-1] - r[0]) * x
         c, tw = blade.interpolate(new_r)
-        blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=new_r, chord=c, twist=tw)
+        blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=new_r, chord=c, twist=tw,
+                      sweep=blade.interpolate_sweep(new_r))
     for key, double in (("insert_sections_r_R", False), ("double_sections_r_R", True)):
         if t.has(key):
             x = t.array(key)

@@ -24,6 +24,7 @@ class Blade:
     chord: chord at each section [m]
     twist: geometric twist at each section [rad] (collective is added by the rotor)
     side: -1 for the inner and +1 for the outer copy of a double section, 0 otherwise
+    sweep: quarter-chord sweep at each section [rad], positive back (swept_sections.py); None: unswept
     """
 
     blades: int
@@ -33,6 +34,7 @@ class Blade:
     chord: np.ndarray
     twist: np.ndarray
     side: np.ndarray = None  # type: ignore[assignment]
+    sweep: np.ndarray | None = None
 
     def __post_init__(self):
         if self.side is None:
@@ -46,6 +48,13 @@ class Blade:
         """Chord [m] and twist [rad] at radii r [m], linear between the blade's own sections."""
         base = self.side >= 0  # a double section's outer copy carries the same geometry
         return (np.interp(r, self.r[base], self.chord[base]), np.interp(r, self.r[base], self.twist[base]))
+
+    def interpolate_sweep(self, r) -> np.ndarray | None:
+        """Sweep [rad] at radii r [m], linear between the blade's own sections (None if unswept)."""
+        if self.sweep is None:
+            return None
+        base = self.side >= 0
+        return np.interp(r, self.r[base], self.sweep[base])
 
     def solidity(self) -> float:
         """Thrust-weighted solidity sigma = 3 Int_0^1 sigma(r_) r_^2 dr_, sigma(r_) = B c / (pi R)."""
@@ -86,7 +95,7 @@ def with_sections(blade: Blade, radii, double: bool = False) -> Blade:
     order = np.lexsort((side, r))
     r, side = r[order], side[order]
     chord, twist = blade.interpolate(r)
-    return replace(blade, r=r, chord=chord, twist=twist, side=side)
+    return replace(blade, r=r, chord=chord, twist=twist, side=side, sweep=blade.interpolate_sweep(r))
 
 
 def trapezoid_weights(r) -> np.ndarray:

@@ -132,7 +132,7 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
                  blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
                  polar=bind_polar(rotor.polar, blade.r / blade.radius), density=environment.density, viscosity=environment.viscosity,
                  speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
-                 hub_loss=rotor.hub_loss)
+                 hub_loss=rotor.hub_loss, ur=ur, sweep=0.0 if blade.sweep is None else blade.sweep)
     el = solve_sections(p, xtol=xtol)
     require_converged(el, f"rotor {rotor.name}", blade.r[None, :])
     thrust, torque, force, moment = integrate(blade, psi, el.dT, el.dQ, rotor.rotation_sign)
