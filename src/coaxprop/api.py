@@ -4,6 +4,7 @@ from __future__ import annotations
 import os
 
 from .cases import Case, load_case
+from .compressibility import MACH_LIMIT
 from .results import case_result
 from .solver import RotorSolution, solve
 
@@ -19,9 +20,15 @@ def validity_warnings(s: RotorSolution) -> list[str]:
                    f"or vortex-ring state, where momentum theory fails; their loads come from Buhl's "
                    f"empirical curve and are outside the model's validity")
     tip_mach = float(s.elements.mach.max())
-    if tip_mach > 0.8:
-        out.append(f"rotor {s.rotor.name}: section Mach number reaches {tip_mach:.2f}; the analytic polar has "
-                   f"no compressibility correction")
+    from .polars import AnalyticPolar
+
+    if isinstance(s.rotor.polar, AnalyticPolar):
+        if tip_mach > 0.8:
+            out.append(f"rotor {s.rotor.name}: section Mach number reaches {tip_mach:.2f}; the analytic polar has "
+                       f"no compressibility correction")
+    elif tip_mach > MACH_LIMIT:
+        out.append(f"rotor {s.rotor.name}: section Mach number reaches {tip_mach:.2f}; table polars are corrected "
+                   f"by Prandtl-Glauert only up to M = {MACH_LIMIT:g} and model no drag rise")
     return out
 
 

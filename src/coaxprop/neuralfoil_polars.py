@@ -18,8 +18,9 @@ What is generated:
   confidence is at least CONFIDENCE_MIN = 0.5 (never narrower than +-MIN_HALF_RANGE_DEG = 6 deg);
   beyond them the table polar's Viterna-Corrigan extrapolation takes over (polar_tables.py).
 
-Cache: one small .npz file per (airfoil shape, Reynolds lattice point, angle grid, n_crit, forced
-transition positions, model size, NeuralFoil version) in $COAXPROP_CACHE_DIR or else ~/.cache/coaxprop, under `neuralfoil/`.
+Cache: one small .npy file per (airfoil shape, angle grid, n_crit, forced transition positions,
+model size, NeuralFoil version), holding every Reynolds lattice point generated so far (new points
+are merged in; the file is replaced atomically) in $COAXPROP_CACHE_DIR or else ~/.cache/coaxprop, under `neuralfoil/`.
 The shape enters the key as its coordinates rounded to 1e-7 chord, so a NACA name and a file with
 the same points share entries. A rotor sweep reuses the lattice points it has already generated,
 and a second run imports neither NeuralFoil nor anything heavy.
@@ -56,12 +57,26 @@ def cache_dir() -> str:
 
 
 def neuralfoil_version() -> str:
+    """The installed NeuralFoil's version, without importing it (from its dist-info folder, which
+    is faster than importlib.metadata's scan of every path entry); 'not-installed' if absent."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("neuralfoil")
+    if spec is None or not spec.origin:
+        return "not-installed"
+    site = os.path.dirname(os.path.dirname(spec.origin))
+    try:
+        for name in os.listdir(site):
+            if name.startswith("neuralfoil-") and name.endswith(".dist-info"):
+                return name[len("neuralfoil-"):-len(".dist-info")]
+    except OSError:
+        pass
     from importlib import metadata
 
     try:
         return metadata.version("neuralfoil")
     except metadata.PackageNotFoundError:
-        return "not-installed"
+        return "unknown"
 
 
 def rotor_reynolds_range(r, chord, omega: float, speed: float, viscosity: float) -> tuple[float, float]:
@@ -107,13 +122,13 @@ def _run_neuralfoil(coordinates, reynolds, n_crit, model_size, xtr=(1.0, 1.0)):
             for k, v in (("cl", "CL"), ("cd", "CD"), ("cm", "CM"), ("confidence", "analysis_confidence"))}
 
 
-def _save(path, **arrays):
-    """Write an .npz atomically (a half-written cache file is never read); skip if not writable."""
+def _save(path, array):
+    """Write an .npy atomically (a half-written cache file is never read); skip if not writable."""
     try:
         os.makedirs(os.path.dirname(path), exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".tmp")
         with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
+            np.save(f, array, allow_pickle=False)
         os.replace(tmp, path)
     except OSError:
         pass
@@ -122,31 +137,33 @@ def _save(path, **arrays):
 def neuralfoil_data(coordinates, re_min: float, re_max: float, n_crit: float = DEFAULT_N_CRIT,
                     model_size: str = DEFAULT_MODEL_SIZE, use_cache: bool = True, xtr=(1.0, 1.0)):
     """Raw NeuralFoil results on ALPHA_DEG x the Reynolds lattice spanning [re_min, re_max]:
-    (reynolds (n_re,), dict cl, cd, cm, confidence of arrays (n_re, n_alpha)). Cached per lattice
-    point; only the missing points are generated."""
+    (reynolds (n_re,), dict cl, cd, cm, confidence of arrays (n_re, n_alpha)). Only the lattice
+    points missing from the cache are generated."""
     if model_size not in MODEL_SIZES:
         raise ValueError(f"model_size must be one of {', '.join(MODEL_SIZES)} (got {model_size!r})")
     ks = reynolds_lattice(re_min, re_max)
     reynolds = 10.0 ** (ks / RE_PER_DECADE)
-    key = shape_key(coordinates, n_crit, model_size, xtr)
-    folder = os.path.join(cache_dir(), "neuralfoil")
-    paths = [os.path.join(folder, f"{key}_re{k:+04d}.npz") for k in ks]
-    rows: list = [None] * len(ks)
+    path = os.path.join(cache_dir(), "neuralfoil", f"{shape_key(coordinates, n_crit, model_size, xtr)}.npy")
+    quantities = ("cl", "cd", "cm", "confidence")
+    n_a = ALPHA_DEG.size
+    known: dict = {}
     if use_cache:
-        for i, p in enumerate(paths):
-            try:
-                with np.load(p) as z:
-                    rows[i] = {n: z[n] for n in ("cl", "cd", "cm", "confidence")}
-            except (OSError, KeyError, ValueError):
-                rows[i] = None
-    missing = [i for i, r in enumerate(rows) if r is None]
+        try:  # rows: lattice index, then cl, cd, cm, confidence on ALPHA_DEG
+            table = np.load(path, allow_pickle=False)
+            if table.ndim == 2 and table.shape[1] == 1 + 4 * n_a:
+                for row in table:
+                    known[int(row[0])] = {q: row[1 + j * n_a:1 + (j + 1) * n_a] for j, q in enumerate(quantities)}
+        except (OSError, ValueError):
+            known = {}
+    missing = [i for i, k in enumerate(ks) if int(k) not in known]
     if missing:
         new = _run_neuralfoil(coordinates, reynolds[missing], n_crit, model_size, xtr)
         for n, i in enumerate(missing):
-            rows[i] = {q: new[q][n] for q in ("cl", "cd", "cm", "confidence")}
-            if use_cache:
-                _save(paths[i], reynolds=reynolds[i], alpha_deg=ALPHA_DEG, **rows[i])
-    data = {q: np.array([r[q] for r in rows]) for q in ("cl", "cd", "cm", "confidence")}
+            known[int(ks[i])] = {q: new[q][n] for q in quantities}
+        if use_cache:
+            rows = [np.concatenate([[k]] + [known[k][q] for q in quantities]) for k in sorted(known)]
+            _save(path, np.array(rows))
+    data = {q: np.array([known[int(k)][q] for k in ks]) for q in quantities}
     return reynolds, data
 
 
