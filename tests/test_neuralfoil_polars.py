@@ -110,3 +110,16 @@ def test_naca0012_at_re_1e6_against_abbott_and_von_doenhoff():
     assert 1.2 <= cl.max() <= 1.6           # lower than the 1.5-1.6 at Re 3e6
     hi = nfp.neuralfoil_polar(NACA0012, 3e6, 3e6, 1.3)
     assert 1.45 <= hi(a, 3e6)[0].max() <= 1.75 and hi(a, 3e6)[0].max() > cl.max()
+
+
+def test_second_run_of_a_neuralfoil_case_reads_the_cache_without_importing_neuralfoil(tmp_path):
+    case = tmp_path / "case.toml"
+    case.write_text('[[rotor]]\nname = "p"\nblades = 2\nradius_m = 0.127\nrpm = 5400.0\n'
+                    'sections = { r_R = [0.15, 1.0], chord_R = [0.15, 0.05], twist_deg = [30.0, 10.0] }\n'
+                    'airfoil = { neuralfoil = "naca4412", model_size = "xxsmall" }\n')
+    code = ("import sys, coaxprop.cli as c; rc = c.main(['solve', sys.argv[1]]); "
+            "print(rc, 'neuralfoil' in sys.modules)")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    runs = [subprocess.run([sys.executable, "-c", code, str(case)], capture_output=True, text=True, env=env,
+                           check=True).stdout.strip().splitlines()[-1] for _ in range(2)]
+    assert runs == ["0 True", "0 False"]
