@@ -153,3 +153,21 @@ def test_bad_layers_are_refused_with_the_row():
     assert "positive drag" in check_layer([-1.0, 0.0, 1.0, 2.0], [0] * 4, [0.01, 0.0, 0.01, 0.01])[1]
     with pytest.raises(ValueError):
         table_polar([layers()[0], layers()[0]], cd_max=1.3)  # two layers at one Re
+
+
+def test_solver_evaluates_the_table_at_each_elements_own_reynolds_and_mach_number():
+    import os
+
+    import coaxprop
+    from coaxprop.cases import load_case
+    from coaxprop.solver import solve
+
+    case = load_case(os.path.join(os.path.dirname(coaxprop.__file__), "data", "harrington_rotor1_single.toml"))
+    rotor = case.rotors[0]
+    p = table_polar(layers(res=(4e5, 1.2e6), scale=(0.8, 1.0)), cd_max=1.3)
+    s = solve(rotor.replace(polar=p), case.flight, case.environment)
+    el, env = s.elements, case.environment
+    re = el.W * s.blade.chord / env.viscosity
+    assert np.allclose(el.reynolds, re, rtol=1e-14) and np.ptp(re) > 5e5  # root to tip, from the solution
+    cl, cd = p(el.alpha, re, el.W / env.speed_of_sound)
+    assert np.allclose(el.cl, cl, rtol=1e-13) and np.allclose(el.cd, cd, rtol=1e-13)

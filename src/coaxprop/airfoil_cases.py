@@ -178,6 +178,8 @@ def parse_neuralfoil(a: Table, kind: str, ctx: AirfoilContext, cd_max: float):
                                 xtr=xtr)
     except NeuralFoilUnavailable as e:
         raise CaseError(a.key(kind), f"{e}") from None
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as e:
+        raise CaseError(a.key(kind), f"NeuralFoil could not analyse this airfoil: {e} (got {show(name)})") from None
 
 
 def parse_analytic(a: Table, blade: Blade) -> AnalyticPolar:

@@ -191,6 +191,8 @@ def neuralfoil_polar(coordinates, re_min: float, re_max: float, cd_max: float,
     amplification (9 = an average wind tunnel, 4-8 a turbulent one); xtr: forced transition
     positions (upper, lower) [x/c], 1.0 = free transition."""
     reynolds, data = neuralfoil_data(coordinates, re_min, re_max, n_crit, model_size, use_cache, xtr)
+    if not all(np.all(np.isfinite(data[q])) for q in ("cl", "cd", "cm")) or np.any(data["cd"] <= 0.0):
+        raise ValueError(f"NeuralFoil returned non-finite or non-positive coefficients for {name}")
     alpha = np.radians(ALPHA_DEG)
     layers = []
     for i, re in enumerate(reynolds):
