@@ -130,7 +130,9 @@ def test_a_table_needs_the_axis_it_interpolates(polar):
 
 
 def test_uniform_grid_step_follows_the_data_angles():
-    assert choose_step([-5.0, 0.0, 0.5, 1.0]) == 0.25
+    assert choose_step([-5.0, 0.0, 1.0, 2.0]) == 1.0
+    assert choose_step([-5.0, 0.0, 0.5, 1.0]) == 0.5
+    assert choose_step([-5.0, 0.0, 0.25, 1.0]) == 0.25
     assert choose_step([-1.0, -0.1, 0.0, 0.3]) == 0.1
     assert choose_step([-1.0, 0.0, 0.13]) == 0.25  # off every grid: the default, data approximated
 

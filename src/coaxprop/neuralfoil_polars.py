@@ -27,6 +27,7 @@ and a second run imports neither NeuralFoil nor anything heavy.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -56,6 +57,7 @@ def cache_dir() -> str:
     return os.environ.get("COAXPROP_CACHE_DIR") or os.path.join(os.path.expanduser("~"), ".cache", "coaxprop")
 
 
+@functools.lru_cache(maxsize=1)
 def neuralfoil_version() -> str:
     """The installed NeuralFoil's version, without importing it (from its dist-info folder, which
     is faster than importlib.metadata's scan of every path entry); 'not-installed' if absent."""

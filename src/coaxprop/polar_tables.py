@@ -20,10 +20,10 @@ Construction (once, `table_polar`), for each data layer (one Reynolds or Mach nu
 2. A monotone piecewise-cubic Hermite interpolant (PCHIP, Fritsch & Carlson 1980) through the data
    points and the model values, periodic over the circle: it passes through every data point,
    does not overshoot (cd stays positive) and is C1.
-3. The PCHIP is sampled, value and slope, on a uniform alpha grid (step 0.25 deg, or 0.2, 0.125,
-   0.1 deg when the data angles are multiples of those; where the data nodes sit on the grid the
-   sampled cubic Hermite reproduces the PCHIP exactly) and stored as cubic coefficients per
-   interval.
+3. The PCHIP is sampled, value and slope, on a uniform alpha grid (the coarsest of 1, 0.5, 0.25,
+   0.2, 0.125, 0.1 deg on which every data angle sits, else 0.25 deg; with the data nodes on the
+   grid the sampled cubic Hermite reproduces the PCHIP exactly) and stored as cubic coefficients
+   per interval.
 
 Evaluation: the interval from index arithmetic on the uniform grid, the cubic in Horner form;
 between layers linear interpolation in log Re (or in Mach), held constant beyond the first and
@@ -40,7 +40,8 @@ import numpy as np
 from .compressibility import prandtl_glauert_beta
 from .polars import _viterna
 
-GRID_STEPS_DEG = (0.25, 0.2, 0.125, 0.1)  # candidate uniform alpha steps, coarsest first
+GRID_STEPS_DEG = (1.0, 0.5, 0.25, 0.2, 0.125, 0.1)  # candidate uniform alpha steps, coarsest first
+DEFAULT_STEP_DEG = 0.25  # for data angles on none of them
 _PAD = 4  # periodic copies of nodes on each side of the circle for the PCHIP slopes
 
 
@@ -101,7 +102,7 @@ def choose_step(alpha_deg) -> float:
     for h in GRID_STEPS_DEG:
         if np.all(np.abs(a / h - np.round(a / h)) < 1e-6):
             return h
-    return GRID_STEPS_DEG[0]
+    return DEFAULT_STEP_DEG
 
 
 def pchip_slopes(x, y):
@@ -138,29 +139,34 @@ def hermite(x, y, d, xq):
     return value, slope
 
 
-def _hermite_coefficients(layer: PolarLayer, cd_max: float, step: float, with_cm: bool):
-    """Cubic coefficients (n_int, 4, n_q) of cl, cd[, cm] on the uniform grid over [-pi, pi]."""
+def _nodes(layer: PolarLayer, cd_max: float, step: float, with_cm: bool):
+    """Nodes over one period [-pi, pi) and the values (n_nodes, n_q) of cl, cd[, cm] there: the
+    data, and the extrapolation model on the uniform grid outside the data (module docstring)."""
     a = np.asarray(layer.alpha, dtype=float)
-    full = a[0] <= -np.pi + 1e-9 and a[-1] >= np.pi - 1e-9
     quantities = [layer.cl, layer.cd] + ([layer.cm] if with_cm else [])
-    if full:  # one period: drop the +180 deg row (the same point as -180 deg)
+    if a[0] <= -np.pi + 1e-9 and a[-1] >= np.pi - 1e-9:  # the whole circle: drop the +180 deg row
         keep = a < np.pi - 1e-9
-        nodes, values = a[keep], [np.asarray(q, dtype=float)[keep] for q in quantities]
-    else:
-        n = int(round(2.0 * np.pi / step))
-        grid = -np.pi + step * np.arange(n)
-        gap = 0.25 * step
-        outside = (grid < a[0] - gap) | (grid > a[-1] + gap)
-        model = extrapolate(grid[outside], layer, cd_max)
-        nodes = np.concatenate([a, grid[outside]])
-        order = np.argsort(nodes)
-        nodes = nodes[order]
-        values = [np.concatenate([np.asarray(q, dtype=float), m])[order]
-                  for q, m in zip(quantities, model[:len(quantities)])]
-    # periodic padding so that the slopes at +-180 deg match
+        return a[keep], np.column_stack([np.asarray(q, dtype=float)[keep] for q in quantities])
+    n = int(round(2.0 * np.pi / step))
+    grid = -np.pi + step * np.arange(n)
+    k = np.round((a + np.pi) / step)
+    on_grid = np.abs((a + np.pi) / step - k) < 1e-9
+    a = np.where(on_grid, -np.pi + step * k, a)  # data angles on the grid take its exact nodes
+    gap = 0.25 * step
+    outside = (grid < a[0] - gap) | (grid > a[-1] + gap)
+    model = extrapolate(grid[outside], layer, cd_max)
+    nodes = np.concatenate([a, grid[outside]])
+    order = np.argsort(nodes, kind="stable")
+    values = np.column_stack([np.concatenate([np.asarray(q, dtype=float), m])
+                              for q, m in zip(quantities, model[:len(quantities)])])
+    return nodes[order], values[order]
+
+
+def _hermite_coefficients(nodes, values, step: float):
+    """Cubic coefficients (n_int, 4, n_v) on the uniform grid over [-pi, pi] of the periodic PCHIP
+    through (nodes, values (n_nodes, n_v))."""
     px = np.concatenate([nodes[-_PAD:] - 2.0 * np.pi, nodes, nodes[:_PAD] + 2.0 * np.pi])
-    v = np.column_stack(values)
-    pv = np.concatenate([v[-_PAD:], v, v[:_PAD]])
+    pv = np.concatenate([values[-_PAD:], values, values[:_PAD]])
     n_int = int(round(2.0 * np.pi / step))
     h = 2.0 * np.pi / n_int
     x = -np.pi + h * np.arange(n_int + 1)
@@ -168,6 +174,19 @@ def _hermite_coefficients(layer: PolarLayer, cd_max: float, step: float, with_cm
     d = d * h
     y0, y1, d0, d1 = y[:-1], y[1:], d[:-1], d[1:]
     return np.stack([y0, d0, 3.0 * (y1 - y0) - 2.0 * d0 - d1, 2.0 * (y0 - y1) + d0 + d1], axis=1)
+
+
+def _layer_coefficients(layers, cd_max: float, step: float, with_cm: bool):
+    """(n_layers, n_int, 4, n_q) cubic coefficients; layers whose nodes coincide (data on the
+    uniform grid) are interpolated in one vectorised pass."""
+    built = [_nodes(l, cd_max, step, with_cm) for l in layers]
+    first = built[0][0]
+    if all(b[0].shape == first.shape and np.array_equal(b[0], first) for b in built):
+        values = np.concatenate([b[1] for b in built], axis=1)
+        c = _hermite_coefficients(first, values, step)
+        n_q = built[0][1].shape[1]
+        return np.moveaxis(c.reshape(c.shape[0], 4, len(layers), n_q), 2, 0)
+    return np.stack([_hermite_coefficients(n, v, step) for n, v in built])
 
 
 @dataclass(frozen=True, eq=False)
@@ -276,10 +295,10 @@ def table_polar(layers, cd_max: float, source: str = "table", step_deg: float | 
         layers = [_incompressible(l) for l in layers]
     step = step_deg or choose_step(np.degrees(np.concatenate([l.alpha for l in layers])))
     with_cm = all(l.cm is not None for l in layers)
-    blocks = [_hermite_coefficients(l, cd_max, np.radians(step), with_cm) for l in layers]
-    n_int = blocks[0].shape[0]
-    coef = np.concatenate([b[:, :, :2] for b in blocks])
-    cm_coef = np.concatenate([b[:, :, 2:3] for b in blocks]) if with_cm else None
+    blocks = _layer_coefficients(layers, cd_max, np.radians(step), with_cm)
+    n_int = blocks.shape[1]
+    coef = blocks[..., :2].reshape(-1, 4, 2)
+    cm_coef = np.ascontiguousarray(blocks[..., 2:3].reshape(-1, 4, 1)) if with_cm else None
     if axis == "reynolds":
         nodes = np.log([l.reynolds for l in layers])
     elif axis == "mach":
