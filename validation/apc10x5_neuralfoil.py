@@ -16,8 +16,8 @@ Airfoils compared (the UIUC data give chord and twist, not the section):
   disturbance than a 2-D model in a quiet tunnel (the tunnel's turbulence, the motor's vibration,
   the unsteady inflow); by Mack's correlation n_crit = -8.43 - 2.4 ln(Tu), n_crit 7 is a
   turbulence level Tu of about 0.16 %. One polar parameter, chosen after seeing the data, so this
-  is a calibration, not a prediction; n_crit 7 +- 0.5 keeps CT and CP within 10 % for J <= 0.45
-  (6 and 8 do not), and of the departures tried it is the only one that also follows the
+  is a calibration, not a prediction; n_crit 7 to 7.5 keeps CT and CP within 10 % for J <= 0.45
+  (6.5 and 8 just miss: CT +10.5 %, -10.2 %), and of the departures tried it is the only one that also follows the
   measurement beyond J = 0.45 (CT within -22..+8 %, eta within -6..+4 % over all J).
 - sensitivity: NACA 4412 at n_crit 8; the thinner NACA 4409 at n_crit 9 (the Thin Electric series
   has thin sections; the thickness is not in the data) meets the bar for J <= 0.45 but is 72 % low
