@@ -137,3 +137,25 @@ def test_reading_errors_are_case_errors_for_library_callers():
     with pytest.raises(CaseError) as e:
         read_polar_file(os.path.join(BAD, "csv_bad_number.csv"), "rotor.p.airfoil")
     assert e.value.key == "rotor.p.airfoil" and "line 8" in e.value.message
+
+
+def test_relative_paths_are_relative_to_the_case_file_and_cdmax_comes_from_the_aspect_ratio(tmp_path):
+    import shutil
+
+    from coaxprop.cases import load_case
+    from coaxprop.polars import viterna_cd_max
+
+    shutil.copy(XFOIL[0], tmp_path / "polar.txt")
+    case = load_case(case_file(tmp_path, 'airfoil = "polar.txt"'))
+    rotor = case.rotors[0]
+    assert rotor.polar.cd_max == pytest.approx(viterna_cd_max(rotor.blade.aspect_ratio()), rel=1e-15)
+    case = load_case(case_file(tmp_path, 'airfoil = { file = "polar.txt", cd_max_post_stall = 1.6 }'))
+    assert case.rotors[0].polar.cd_max == 1.6
+
+
+def test_older_xfoil_header_with_spaced_transition_columns(tmp_path):
+    text = open(XFOIL[1]).read().replace("Top_Xtr  Bot_Xtr", "Top Xtr  Bot Xtr")
+    path = tmp_path / "old.txt"
+    path.write_text(text)
+    (layer,) = read_polar_file(str(path), "k")
+    assert layer.alpha.size == 25 and layer.reynolds == pytest.approx(1e5)

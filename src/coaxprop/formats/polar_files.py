@@ -115,7 +115,12 @@ def read_xfoil(lines: list[str], path: str, key: str) -> PolarLayer:
         _fail(key, path, None, "an XFOIL column header 'alpha CL CD CDp CM ...'", "none found")
     if reynolds is None:
         _fail(key, path, header + 1, "a line 'Mach = ...  Re = ...' above the column header", "none found")
-    names = lines[header].split()
+    names = []
+    for token in lines[header].split():  # older XFOIL writes 'Top Xtr  Bot Xtr' as two words each
+        if token in ("Xtr", "Itr") and names and names[-1] in ("Top", "Bot"):
+            names[-1] += "_" + token
+        else:
+            names.append(token)
     col = {n: k for k, n in enumerate(names)}
     ncol = len(names)
     expected = f"{ncol} numbers {' '.join(names)}"
