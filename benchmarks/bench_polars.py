@@ -7,7 +7,8 @@
    then from the cache in a fresh process (includes nothing but reading the cache and building
    the table). Also 50 different airfoils (a NACA 00xx thickness taper, one station per section).
 2. The solver (coaxprop.solver.solve, 50 sections, hover) with the analytic polar, with a NeuralFoil
-   table polar over alpha x Re, and with two blended airfoil stations: median of repeated solves.
+   table polar over alpha x Re, and with two blended airfoil stations: medians of repeated solves,
+   the variants measured in turns so that a change of load on the machine hits them alike.
    The bar: table polars no more than 2x slower than the analytic polar.
 """
 from __future__ import annotations
@@ -61,6 +62,19 @@ def median_time(f, n=60):
     return ts[len(ts) // 2]
 
 
+def interleaved_medians(calls, n=100):
+    """Median time of each (name, f), measured in turns so that a change of machine load hits all."""
+    times = {name: [] for name, _ in calls}
+    for _, f in calls:
+        f()
+    for _ in range(n):
+        for name, f in calls:
+            t = time.perf_counter()
+            f()
+            times[name].append(time.perf_counter() - t)
+    return [(name, sorted(ts)[len(ts) // 2]) for name, ts in times.items()]
+
+
 def main():
     sys.path.insert(0, SRC)
     case = os.path.join(SRC, "coaxprop", "data", "harrington_rotor1_single.toml")
@@ -91,14 +105,12 @@ def main():
         table = neuralfoil_polar(naca4_coordinates("naca0012"), lo, hi, 1.3)
         thick = neuralfoil_polar(naca4_coordinates("naca0015"), lo, hi, 1.3)
         blend = StationPolars(np.array([0.2, 0.9]), (thick, table))
-        rows = []
-        for name, polar in (("analytic", rotor.polar), ("table (NeuralFoil, alpha x Re)", table),
-                            ("two blended stations", blend)):
-            r = rotor.replace(polar=polar)
-            dt = median_time(lambda: solve(r, c.flight, c.environment))
-            rows.append((name, dt))
+        variants = [("analytic", rotor.polar), ("table (NeuralFoil, alpha x Re)", table),
+                    ("two blended stations", blend)]
+        rows = interleaved_medians([(name, lambda r=rotor.replace(polar=p): solve(r, c.flight, c.environment))
+                                    for name, p in variants], n=100)
         base = rows[0][1]
-        print(f"Solver, {b.r.size} sections, hover, median of 60 solves:")
+        print(f"Solver, {b.r.size} sections, hover, median of 100 solves (variants interleaved):")
         for name, dt in rows:
             print(f"  {name:32s} {dt * 1e3:7.2f} ms  ({dt / base:4.2f} x analytic)")
         # the polar call alone, on the solver's element shape

@@ -81,3 +81,26 @@ def test_case_file_airfoil_stations_give_thrust_between_the_two_airfoils():
     t = [r["thrust_N"] for r in results]
     p = [r["power_W"] for r in results]
     assert min(t[0], t[1]) < t[2] < max(t[0], t[1]) and min(p[0], p[1]) < p[2] < max(p[0], p[1])
+
+
+def test_stations_of_table_polars_on_one_grid_are_merged_and_agree_with_the_general_blend():
+    from coaxprop.blade_polars import BoundMergedTables, BoundStationPolars
+    from coaxprop.polar_tables import PolarLayer, table_polar
+
+    a = np.radians(np.arange(-10.0, 12.01, 0.5))
+
+    def table(k):
+        return table_polar([PolarLayer(a, k * A(a)[0], A(a)[1] * k, reynolds=re) for re in (1e5, 1e6)], cd_max=1.3)
+
+    s = StationPolars(np.array([0.3, 0.6, 0.9]), (table(1.0), table(1.2), table(0.9)))
+    r = np.array([0.1, 0.3, 0.45, 0.6, 0.75, 0.95])
+    merged = s.at_radii(r)
+    general = BoundStationPolars(n_sections=r.size, parts=tuple(
+        (p, np.nonzero(w > 0)[0], w[w > 0]) for p, w in zip(s.polars, s.weights(r))))
+    assert isinstance(merged, BoundMergedTables)
+    rng = np.random.default_rng(3)
+    alpha = rng.uniform(-np.pi, np.pi, (4, r.size))
+    re = rng.uniform(5e4, 2e6, (4, r.size))
+    mach = rng.uniform(0.0, 0.6, (4, r.size))
+    for x, y in zip(merged(alpha, re, mach), general(alpha, re, mach)):
+        assert np.allclose(x, y, rtol=1e-13, atol=1e-15)

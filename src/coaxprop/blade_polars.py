@@ -17,6 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .compressibility import prandtl_glauert_beta
+from .polar_tables import TablePolar
+
 
 @dataclass(frozen=True, eq=False)
 class StationPolars:
@@ -35,9 +38,12 @@ class StationPolars:
             w[k] = np.interp(x, self.r_R, e)
         return w
 
-    def at_radii(self, r_R) -> "BoundStationPolars":
+    def at_radii(self, r_R):
         """The polar bound to sections at r_R (the last axis of the solver's arrays)."""
         w = self.weights(r_R)
+        merged = _merge_tables(self.polars, w)
+        if merged is not None:
+            return merged
         parts = []
         for k, polar in enumerate(self.polars):
             idx = np.nonzero(w[k] > 0.0)[0]
@@ -74,4 +80,53 @@ class BoundStationPolars:
                              None if mach is None else mach[..., where])
             cl[..., where] += w * c_l
             cd[..., where] += w * c_d
+        return cl, cd
+
+
+def _merge_tables(polars, w):
+    """BoundMergedTables when every station is a TablePolar on the same grid and layer axis (e.g.
+    NeuralFoil polars of several airfoils for one rotor), else None."""
+    first = polars[0]
+    if not all(isinstance(p, TablePolar) for p in polars):
+        return None
+    if not all(p.axis == first.axis and p.n_int == first.n_int and p.nodes.shape == first.nodes.shape
+               and np.array_equal(p.nodes, first.nodes) for p in polars):
+        return None
+    n_rows = first.coef.shape[0]
+    k = np.argmax(w > 0.0, axis=0)  # first station with weight, then the next one
+    k1 = np.minimum(k + 1, len(polars) - 1)
+    s = w[k1, np.arange(w.shape[1])] * (k1 != k)
+    return BoundMergedTables(coef=np.concatenate([p.coef for p in polars]), template=first,
+                             offset0=k * n_rows, offset1=k1 * n_rows, s=s)
+
+
+@dataclass(frozen=True, eq=False)
+class BoundMergedTables:
+    """Station table polars on one grid, bound to sections: per section the rows of its two
+    stations are gathered from one stacked coefficient array and blended with weights
+    (1 - s, s), in one vectorised pass (the same result as BoundStationPolars, fewer operations)."""
+
+    coef: np.ndarray
+    template: TablePolar
+    offset0: np.ndarray  # (n_sections,) row offset of each section's inner station
+    offset1: np.ndarray  # and of its outer station
+    s: np.ndarray  # (n_sections,) weight of the outer station
+
+    def __call__(self, alpha, reynolds=None, mach=None):
+        t = self.template
+        if (reynolds is None and t.axis == "reynolds") or (mach is None and t.axis == "mach"):
+            t._needs(reynolds, mach)
+        r0, r1, x, u = t._rows(alpha, reynolds, mach)
+        coef, s = self.coef, self.s[..., None, None]
+        a, b = coef[r0 + self.offset0], coef[r0 + self.offset1]
+        if r1 is not None:
+            uu = u[..., None, None]
+            a = a + uu * (coef[r1 + self.offset0] - a)
+            b = b + uu * (coef[r1 + self.offset1] - b)
+        c = a + s * (b - a)
+        x = x[..., None]
+        v = c[..., 0, :] + x * (c[..., 1, :] + x * (c[..., 2, :] + x * c[..., 3, :]))
+        cl, cd = v[..., 0], v[..., 1]
+        if t.axis != "mach" and mach is not None:
+            cl = cl / prandtl_glauert_beta(mach)
         return cl, cd
