@@ -123,3 +123,21 @@ def test_second_run_of_a_neuralfoil_case_reads_the_cache_without_importing_neura
     runs = [subprocess.run([sys.executable, "-c", code, str(case)], capture_output=True, text=True, env=env,
                            check=True).stdout.strip().splitlines()[-1] for _ in range(2)]
     assert runs == ["0 True", "0 False"]
+
+
+@pytest.mark.parametrize("velocity, angle", [(80.0, 90.0), (10.0, 180.0), (40.0, 170.0)])
+def test_table_polars_converge_in_reverse_flow_descent_and_oblique_flight(velocity, angle):
+    """Edgewise flight at mu = 0.5 puts the retreating inboard elements in reverse flow (|alpha|
+    beyond 90 deg); axial descent and windmilling run through the turbulent-wake band. The polar
+    is defined on the whole circle, so every element converges."""
+    import tomllib
+
+    path = os.path.join(os.path.dirname(coaxprop.__file__), "data", "harrington_rotor1_single.toml")
+    with open(path, "rb") as f:
+        case = tomllib.load(f)
+    case["flight"] = {"velocity_m_s": velocity, "inflow_angle_deg": angle}
+    case["rotor"][0]["airfoil"] = {"neuralfoil": "naca0012"}
+    r = coaxprop.solve_case(case)["rotors"]["rotor1"]
+    assert np.isfinite(r["thrust_N"]) and np.isfinite(r["power_W"])
+    if angle == 90.0:
+        assert max(abs(a) for row in r["azimuthal"]["alpha_deg"] for a in row) > 90.0
