@@ -7,8 +7,9 @@
    then from the cache in a fresh process (includes nothing but reading the cache and building
    the table). Also 50 different airfoils (a NACA 00xx thickness taper, one station per section).
 2. The solver (coaxprop.solver.solve, 50 sections, hover) with the analytic polar, with a NeuralFoil
-   table polar over alpha x Re, and with two blended airfoil stations: medians of repeated solves,
-   the variants measured in turns so that a change of load on the machine hits them alike.
+   table polar over alpha x Re, and with two blended airfoil stations: fastest and median of
+   repeated solves, the variants measured in turns so that a change of load on the machine hits
+   them alike (the fastest is the robust figure on a shared machine).
    The bar: table polars no more than 2x slower than the analytic polar.
 """
 from __future__ import annotations
@@ -72,7 +73,7 @@ def interleaved_medians(calls, n=100):
             t = time.perf_counter()
             f()
             times[name].append(time.perf_counter() - t)
-    return [(name, sorted(ts)[len(ts) // 2]) for name, ts in times.items()]
+    return [(name, min(ts), sorted(ts)[len(ts) // 2]) for name, ts in times.items()]
 
 
 def main():
@@ -109,10 +110,11 @@ def main():
                     ("two blended stations", blend)]
         rows = interleaved_medians([(name, lambda r=rotor.replace(polar=p): solve(r, c.flight, c.environment))
                                     for name, p in variants], n=100)
-        base = rows[0][1]
-        print(f"Solver, {b.r.size} sections, hover, median of 100 solves (variants interleaved):")
-        for name, dt in rows:
-            print(f"  {name:32s} {dt * 1e3:7.2f} ms  ({dt / base:4.2f} x analytic)")
+        best, med = rows[0][1], rows[0][2]
+        print(f"Solver, {b.r.size} sections, hover, 100 solves each (variants interleaved), fastest and median:")
+        for name, t_min, t_med in rows:
+            print(f"  {name:32s} {t_min * 1e3:7.2f} ms ({t_min / best:4.2f} x analytic)   "
+                  f"median {t_med * 1e3:7.2f} ms ({t_med / med:4.2f} x)")
         # the polar call alone, on the solver's element shape
         a = np.random.default_rng(0).uniform(-0.3, 0.3, (1, b.r.size))
         re = np.full_like(a, 5e5)
