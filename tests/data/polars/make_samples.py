@@ -13,7 +13,7 @@ import numpy as np
 
 from coaxprop.airfoil_shapes import naca4_coordinates
 from coaxprop.formats.polar_files import write_c81, write_xfoil
-from coaxprop.neuralfoil_polars import _run_neuralfoil
+from coaxprop.neuralfoil_polars import ALPHA_DEG, _run_neuralfoil
 from coaxprop.polar_tables import PolarLayer, table_polar
 from coaxprop.formats.airfoil_coordinates import read_coordinates
 
@@ -26,17 +26,13 @@ def xfoil_samples():
     alpha = np.arange(-8.0, 16.01, 1.0)
     for re in (5e4, 1e5, 2e5):
         out = _run_neuralfoil(coords, np.array([re]), 9.0, "xlarge")
-        a = np.repeat(alpha[None, :], 1, axis=0)
-        # _run_neuralfoil works on its own alpha grid; sample it at the integer angles
-        from coaxprop.neuralfoil_polars import ALPHA_DEG
-        idx = np.searchsorted(ALPHA_DEG, alpha)
+        idx = np.searchsorted(ALPHA_DEG, alpha)  # NeuralFoil ran on ALPHA_DEG: take the integer angles
         write_xfoil(os.path.join(HERE, f"naca4412_re{re / 1e6:.3f}e6_xfoil.txt"), alpha, out["cl"][0, idx],
                     out["cd"][0, idx], out["cm"][0, idx], re, title="NACA 4412", note=NOTE)
 
 
 def c81_and_csv():
     coords = naca4_coordinates("naca0012")
-    from coaxprop.neuralfoil_polars import ALPHA_DEG
     out = _run_neuralfoil(coords, np.array([1e6]), 9.0, "xlarge")
     keep = np.abs(ALPHA_DEG) <= 20.0
     layer = PolarLayer(np.radians(ALPHA_DEG[keep]), out["cl"][0, keep], out["cd"][0, keep], out["cm"][0, keep],
