@@ -36,3 +36,17 @@ def run_cli():
 def data_dir() -> Path:
     """tests/data: reference data copied into the repository, with their sources in README.md."""
     return DATA
+
+
+@pytest.fixture(scope="session", autouse=True)
+def polar_cache(tmp_path_factory):
+    """NeuralFoil polars are cached in a temporary folder for the whole session (never in the
+    user's ~/.cache), so the first test that needs a polar generates it and the rest read it."""
+    folder = str(tmp_path_factory.mktemp("coaxprop-cache"))
+    old = os.environ.get("COAXPROP_CACHE_DIR")
+    os.environ["COAXPROP_CACHE_DIR"] = folder
+    yield folder
+    if old is None:
+        os.environ.pop("COAXPROP_CACHE_DIR", None)
+    else:
+        os.environ["COAXPROP_CACHE_DIR"] = old

@@ -180,8 +180,8 @@ def test_unknown_rotor_key_is_refused(solve_bad):
 
 
 def test_unknown_sections_key_is_refused(solve_bad):
-    solve_bad(case(("twist_deg = [12.0, 6.0, 0.0] }", "twist_deg = [12.0, 6.0, 0.0], sweep_deg = [0, 0, 0] }")),
-              "rotor.main.sections.sweep_deg")
+    solve_bad(case(("twist_deg = [12.0, 6.0, 0.0] }", "twist_deg = [12.0, 6.0, 0.0], thickness = [0, 0, 0] }")),
+              "rotor.main.sections.thickness")
 
 
 def test_unknown_airfoil_key_is_refused(solve_bad):

@@ -41,6 +41,7 @@ import numpy as np
 from . import kernel
 from .errors import ConvergenceError
 from .polars import AnalyticPolar
+from .swept_sections import swept_coefficients
 
 F_FLOOR = 1e-12
 TURBULENT_WAKE_MIN_F = 1e-6  # elements with less loss factor than this are not flagged (see _solve_flat)
@@ -57,6 +58,8 @@ class Sections:
     ux: arriving axial velocity U_z [m/s]; ut: tangential speed Omega r + U_theta [m/s]
     blades, radius [m], hub_radius [m]; polar: cl, cd = polar(alpha, reynolds, mach)
     density [kg/m^3], viscosity [m^2/s], speed_of_sound [m/s]; tip_loss, hub_loss: bool
+    ur: arriving radial velocity U_r [m/s]; sweep: quarter-chord sweep, positive back [rad]
+    (used only where sweep is non-zero: section_polar)
     """
 
     r: np.ndarray
@@ -73,6 +76,8 @@ class Sections:
     speed_of_sound: float = 340.3
     tip_loss: bool = True
     hub_loss: bool = True
+    ur: np.ndarray = 0.0
+    sweep: np.ndarray = 0.0
 
 
 @dataclass(frozen=True)
@@ -144,6 +149,21 @@ def turbulent_wake_g(s):
     return np.where(s <= -1.0, buhl, cubic)
 
 
+def section_polar(p: Sections, alpha, W):
+    """cl, cd, reynolds, mach at angle of attack alpha [rad] and resultant speed W [m/s]: the polar
+    at Re = W c / nu, M = W / a; where any section is swept, simple-sweep theory with the radial
+    velocity (swept_sections.py; Re and Mach are then those of the normal component)."""
+    if np.any(p.sweep):
+        return swept_coefficients(p.polar, alpha, W, p.ur, p.sweep, p.chord, p.viscosity, p.speed_of_sound)
+    if not getattr(p.polar, "uses_flow", True):  # spared computing Re and Mach at every step
+        cl, cd = p.polar(alpha, None, None)
+        return cl, cd, None, None
+    reynolds = W * (p.chord / p.viscosity)
+    mach = W * (1.0 / p.speed_of_sound)
+    cl, cd = p.polar(alpha, reynolds, mach)
+    return cl, cd, reynolds, mach
+
+
 def _state(phi, p: Sections, k=None):
     """Everything at phi: (W, w, alpha, cl, cd, F, q, band, reynolds, mach); k: loss_exponents(p)."""
     sin, cos = np.sin(phi), np.cos(phi)
@@ -151,11 +171,7 @@ def _state(phi, p: Sections, k=None):
     w = p.ut * sin - p.ux * cos
     alpha = p.pitch - phi
     Wpos = np.maximum(W, 1e-300)
-    if getattr(p.polar, "uses_flow", True):
-        reynolds, mach = Wpos * (p.chord / p.viscosity), Wpos * (1.0 / p.speed_of_sound)
-    else:  # a polar that ignores Reynolds and Mach numbers is spared computing them each step
-        reynolds = mach = None
-    cl, cd = p.polar(alpha, reynolds, mach)
+    cl, cd, reynolds, mach = section_polar(p, alpha, Wpos)
     abs_sin = np.abs(sin)
     F = _loss(loss_exponents(p) if k is None else k, abs_sin)
     wa = w * cos
@@ -177,7 +193,7 @@ def brackets(p: Sections):
     """(lower, upper) angles [rad] that bracket the root of every element, and phi0."""
     phi0 = np.arctan2(p.ux, p.ut)
     V0 = np.hypot(p.ux, p.ut)
-    cl0, _ = p.polar(p.pitch - phi0, V0 * p.chord / p.viscosity, V0 / p.speed_of_sound)
+    cl0 = section_polar(p, p.pitch - phi0, V0)[0]
     half = 0.5 * np.pi * (1.0 - _EPS_END)
     positive = cl0 >= 0.0
     lower = np.where(positive, phi0, phi0 - half)
@@ -191,7 +207,7 @@ def first_guess(p: Sections, phi0, cl0, V0):
     4 pi r F cos(phi0) d^2 + (4 pi r F sin(phi0) + B c a / 2) d - B c cl0 / 2 = 0.
     Only used to narrow the bracket; the root itself comes from the bracketed search."""
     step = 1e-3
-    cl1, _ = p.polar(p.pitch - phi0 - step, V0 * p.chord / p.viscosity, V0 / p.speed_of_sound)
+    cl1 = section_polar(p, p.pitch - phi0 - step, V0)[0]
     a = np.maximum((cl0 - cl1) / step, 0.5)
     half_bc = 0.5 * p.blades * p.chord
     c = half_bc * cl0
@@ -308,7 +324,7 @@ def flatten(p: Sections) -> Sections:
     the polar bound to each element's radius."""
     shape = np.broadcast_shapes(*(np.shape(x) for x in (p.r, p.chord, p.pitch, p.ux, p.ut)))
     flat = {k: np.ascontiguousarray(np.broadcast_to(getattr(p, k), shape), dtype=float).ravel()
-            for k in ("r", "chord", "pitch", "ux", "ut")}
+            for k in ("r", "chord", "pitch", "ux", "ut", "ur", "sweep")}
     return replace(p, polar=bind_polar(p.polar, flat["r"] / p.radius), **flat)
 
 
@@ -316,7 +332,7 @@ def subset(p: Sections, polar, idx) -> Sections:
     """The flat problem restricted to the elements idx (polar: the unbound polar)."""
     r = p.r[idx]
     return replace(p, r=r, chord=p.chord[idx], pitch=p.pitch[idx], ux=p.ux[idx], ut=p.ut[idx],
-                   polar=bind_polar(polar, r / p.radius))
+                   ur=p.ur[idx], sweep=p.sweep[idx], polar=bind_polar(polar, r / p.radius))
 
 
 CHUNK = 16384  # elements solved together: large enough to amortise NumPy's call overhead,
@@ -340,7 +356,7 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100, phi_gue
     guess = None
     if phi_guess is not None and np.shape(phi_guess) == shape:
         guess = np.ravel(phi_guess)
-    if n <= CHUNK or (type(p.polar) is AnalyticPolar and kernel.available()):
+    if n <= CHUNK or (type(p.polar) is AnalyticPolar and not np.any(fp.sweep) and kernel.available()):
         # the compiled kernel where it applies (it gives the same roots, on all cores for large
         # problems); else NumPy in chunks
         out = _solve_flat(fp, p.polar, xtol, maxiter, guess, compiled=True)
@@ -362,7 +378,7 @@ def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None, compiled=Fal
         return residual(x, subset(fp, polar, idx), tuple(None if e is None else e[idx] for e in k))
 
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        if compiled and type(polar) is AnalyticPolar and kernel.available():
+        if compiled and type(polar) is AnalyticPolar and not np.any(fp.sweep) and kernel.available():
             phi, ok = kernel.solve_roots(fp.r, fp.chord, fp.pitch, fp.ux, fp.ut, fp.blades, fp.radius,
                                          fp.hub_radius, fp.tip_loss, fp.hub_loss, polar, xtol, maxiter, phi_guess)
             bracketed = True

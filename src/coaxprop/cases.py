@@ -14,13 +14,14 @@ from .errors import CaseError
 from .flow import Environment, FlightState, Mount, tilt_axis
 from .formats.geometry_files import read_geometry_file, resolve_geometry_path
 from .geometry import Blade, with_sections
-from .polars import AnalyticPolar, viterna_cd_max
+from .airfoil_cases import AirfoilContext, case_speed, parse_blade_polar
 from .rotor import Rotor
 from .validate import Table, show
 
 HUB_TOLERANCE_R = 1e-3  # sections may sit this fraction of R inside the hub radius (r/R rounding)
 MAX_SECTIONS = 2000
 MAX_AZIMUTHS = 3600
+MAX_SWEEP_DEG = 60.0  # simple-sweep theory: |sweep| below this (cos(sweep) >= 0.5)
 
 
 @dataclass(frozen=True)
@@ -67,7 +68,7 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
         raise CaseError("rotor", f"must be one or more [[rotor]] tables (got {show(rotors_raw)})")
     rotors, names = [], set()
     for i, raw in enumerate(rotors_raw):
-        rotor = parse_rotor(raw, i, base_dir)
+        rotor = parse_rotor(raw, i, base_dir, flight=flight, environment=environment)
         if rotor.name in names:
             raise CaseError(f"rotor[{i}].name", f"names must be unique (got {show(rotor.name)} twice)")
         names.add(rotor.name)
@@ -129,7 +130,8 @@ def parse_mount(t: Table) -> Mount:
     return Mount(position=position, axis=axis / np.linalg.norm(axis))
 
 
-def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
+def parse_rotor(raw: Any, index: int, base_dir: str, flight: FlightState | None = None,
+                environment: Environment | None = None) -> Rotor:
     t = Table(raw, f"rotor[{index}]")
     name = t.string("name", f"rotor{index + 1}")
     if not name.strip() or any(c in name for c in ".=\n\t "):
@@ -148,7 +150,7 @@ def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
     collective = math.radians(t.number("collective_deg", 0.0, ge=-90.0, le=90.0))
     azimuths = t.integer("azimuths", None, ge=1, le=MAX_AZIMUTHS)
     blade = parse_geometry(t, blades, radius, hub, base_dir)
-    polar = parse_airfoil(t, blade)
+    polar = parse_airfoil(t, blade, base_dir, rpm, flight, environment)
     mount_t = t.table("mount", None)
     mount = parse_mount(mount_t) if mount_t is not None else Mount()
     tip_loss = t.boolean("tip_loss", True)
@@ -172,11 +174,16 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         r = s.array(key_r, min_length=2)
         chord = s.array(key_c, min_length=2)
         twist = s.array("twist_deg", min_length=2)
+        sweep = s.array("sweep_deg", None)  # optional quarter-chord sweep, positive back
         s.finish()
         r_key, c_key, t_key = s.key(key_r), s.key(key_c), s.key("twist_deg")
-        for k, a in ((c_key, chord), (s.key("twist_deg"), twist)):
-            if a.size != r.size:
+        for k, a in ((c_key, chord), (s.key("twist_deg"), twist), (s.key("sweep_deg"), sweep)):
+            if a is not None and a.size != r.size:
                 raise CaseError(k, f"must have as many values as {key_r} ({r.size}) (got {a.size})")
+        if sweep is not None and np.any(np.abs(sweep) >= MAX_SWEEP_DEG):
+            i = int(np.argmax(np.abs(sweep) >= MAX_SWEEP_DEG))
+            raise CaseError(s.key("sweep_deg"), f"sweep must lie within +-{MAX_SWEEP_DEG:g} deg, section {i} "
+                                                f"(got {sweep[i]:g})")
         r, chord = r * scale, chord * scale
     else:
         path = t.string("geometry_file")
@@ -185,15 +192,18 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
         scale = radius if g.units == "r_R" else 1.0
         r, chord, twist = g.r * scale, g.chord * scale, g.twist_deg
         r_key = c_key = t_key = t.key("geometry_file")
+        sweep = None
     check_sections(r, chord, twist, radius, hub, r_key, c_key, t_key, chord_unit=scale)
-    blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist))
+    blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist),
+                  sweep=None if sweep is None else np.radians(sweep))
     n = t.integer("n_sections", None, ge=2, le=MAX_SECTIONS)
     if n is not None:
         spacing = t.string("spacing", "uniform", choices=("uniform", "cosine"))
         x = np.linspace(0.0, 1.0, n) if spacing == "uniform" else 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, n)))
         new_r = r[0] + (r[-1] - r[0]) * x
         c, tw = blade.interpolate(new_r)
-        blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=new_r, chord=c, twist=tw)
+        blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=new_r, chord=c, twist=tw,
+                      sweep=blade.interpolate_sweep(new_r))
     for key, double in (("insert_sections_r_R", False), ("double_sections_r_R", True)):
         if t.has(key):
             x = t.array(key)
@@ -236,41 +246,13 @@ def check_sections(r, chord, twist, radius, hub, r_key, c_key, t_key, chord_unit
         raise CaseError(t_key, f"twist must lie within +-90 deg, section {i} (got {twist[i]:g})")
 
 
-def parse_airfoil(t: Table, blade: Blade):
-    v = t.raw("airfoil")
-    key = t.key("airfoil")
-    if isinstance(v, dict):
-        a = Table(v, key)
-        polar = AnalyticPolar(
-            cl_alpha=a.number("cl_alpha_per_rad", gt=0.0),
-            alpha0=math.radians(a.number("alpha0_deg", 0.0, ge=-45.0, le=45.0)),
-            cl_max=a.number("cl_max"),
-            cl_min=a.number("cl_min"),
-            cd0=a.number("cd0", ge=0.0),
-            cd1=a.number("cd1_per_rad", 0.0),
-            cd2=a.number("cd2_per_rad2", 0.0),
-            cd_max=a.number("cd_max_post_stall", viterna_cd_max(blade.aspect_ratio()), gt=0.0, le=3.0),
-        )
-        a.finish()
-        lo, hi = polar.stall_angles
-        if not polar.cl_min < polar.cl_max:
-            raise CaseError(a.key("cl_min"), f"must be less than cl_max = {polar.cl_max:g} (got {polar.cl_min:g})")
-        if not hi > 0.0 or hi >= math.radians(60.0):
-            raise CaseError(a.key("cl_max"), f"the stall angle alpha0 + cl_max / cl_alpha must lie between 0 "
-                            f"and 60 deg (got {math.degrees(hi):.3g} deg)")
-        if not lo < 0.0 or lo <= math.radians(-60.0):
-            raise CaseError(a.key("cl_min"), f"the negative stall angle alpha0 + cl_min / cl_alpha must lie "
-                            f"between -60 and 0 deg (got {math.degrees(lo):.3g} deg)")
-        x = np.linspace(lo, hi, 201)
-        cd = polar.attached_cd(x)
-        if np.any(cd <= 0.0):
-            i = int(np.argmin(cd))
-            raise CaseError(a.key("cd0"), f"cd = cd0 + cd1 alpha + cd2 alpha^2 must stay positive between the "
-                            f"stall angles (got {cd[i]:.3g} at {math.degrees(x[i]):.3g} deg)")
-        return polar
-    if isinstance(v, str):
-        raise CaseError(key, f"airfoil files are not supported yet: give the analytic polar table (got {show(v)})")
-    raise CaseError(key, f"must be an analytic polar table (got {show(v)})")
+def parse_airfoil(t: Table, blade: Blade, base_dir: str = ".", rpm: float | None = None,
+                  flight: FlightState | None = None, environment: Environment | None = None):
+    """The rotor's polar from `airfoil` or `airfoils` (airfoil_cases.py, docs/polars.md): the analytic
+    table, polar files (XFOIL, C81, CSV), NeuralFoil, or airfoil stations blended along the blade."""
+    ctx = AirfoilContext(base_dir=base_dir, blade=blade, rpm=rpm, speed=case_speed(flight, blade.radius),
+                         environment=environment or Environment())
+    return parse_blade_polar(t, ctx)
 
 
 @dataclass(frozen=True)

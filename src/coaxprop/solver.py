@@ -138,7 +138,7 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
                  blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
                  polar=rotor.polar, density=environment.density, viscosity=environment.viscosity,
                  speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
-                 hub_loss=rotor.hub_loss)
+                 hub_loss=rotor.hub_loss, ur=ur, sweep=0.0 if blade.sweep is None else blade.sweep)
     phi_guess = guess.elements.phi if guess is not None else None
     el = solve_sections(p, xtol=xtol, phi_guess=phi_guess)
     require_converged(el, f"rotor {rotor.name}", blade.r[None, :])
