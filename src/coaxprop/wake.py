@@ -25,7 +25,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special
 
 LANDGREBE_A = 0.78
 
@@ -72,6 +71,8 @@ def vortex_cylinder_axial(r_R, h_R):
     k^2 = 4 r / ((1 + r)^2 + z^2), k0^2 = 4 r / (1 + r)^2 (Branlard & Gaunaa 2014; H(0) = 1/2),
     written with k / sqrt(r) = 2 / sqrt((1 + r)^2 + z^2) so that the axis r = 0 is regular.
     """
+    from scipy import special  # imported here: it costs 0.2 s, and only coaxial cases need it
+
     r = np.abs(np.asarray(r_R, dtype=float))
     z = -np.asarray(h_R, dtype=float)
     m = 4.0 * r / ((1.0 + r) ** 2 + z * z)
