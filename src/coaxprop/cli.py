@@ -1,4 +1,4 @@
-"""The `coaxprop` command (CONTRACT.md): solve, demo.
+"""The `coaxprop` command (CONTRACT.md): solve, sweep, demo.
 
 Exit status: 0 success; 2 bad input (one `error:` line naming the key and value); 3 the solution
 did not converge. No traceback reaches the user.
@@ -31,6 +31,21 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Solve one operating point; print a summary table on stdout.")
     s.add_argument("case", help="case file (TOML, see CONTRACT.md and docs/case-file.md)")
     s.add_argument("--json", metavar="OUT.json", help="write the result as JSON ('-' for stdout, and nothing else there)")
+    w = sub.add_parser("sweep", help="full-factorial sweep of case values into a CSV file (resumable)",
+                       description="Solve every combination of the varied values; write one CSV row per "
+                       "operating point as it finishes. Run again with the same --out to continue where it "
+                       "stopped. See docs/sweeps.md.")
+    w.add_argument("case", help="case file (TOML)")
+    w.add_argument("--vary", action="append", required=True, metavar="KEY=START:STOP:N",
+                   help="a case value by its path (flight.velocity_m_s, rotor.NAME.rpm, rotor.NAME.collective_deg, "
+                   "coaxial.spacing_m, environment.density_kg_m3, ...) and N values from START to STOP; repeat "
+                   "for a full-factorial product (the first --vary varies slowest)")
+    w.add_argument("--out", required=True, metavar="RESULTS.csv", help="the CSV file to write or resume")
+    w.add_argument("--dask", metavar="ADDRESS", help="run on a dask.distributed scheduler at ADDRESS, or 'local' "
+                   "for a LocalCluster on this machine (needs pip install 'coaxprop[dask]')")
+    w.add_argument("--chunk", type=int, metavar="N", help="points per task and per write (default: one "
+                   "solver block; the numbers do not depend on it)")
+    w.add_argument("--quiet", action="store_true", help="no progress bar and no summary line")
     d = sub.add_parser("demo", help="run the built-in default case with report and plots",
                        description="Harrington rotor 1 alone in hover: summary, JSON and plots.")
     d.add_argument("--out", metavar="DIR", default="coaxprop-demo", help="output folder (default: coaxprop-demo)")
@@ -66,6 +81,18 @@ def cmd_solve(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    from .sweep import make_plan, run_to_file
+
+    plan = make_plan(args.case, args.vary)
+    stats = run_to_file(plan, args.out, dask=args.dask, chunk=args.chunk, progress=not args.quiet)
+    if not args.quiet:
+        failed = f"; {stats.failed} not converged or refused (converged = 0, see the error column)" if stats.failed else ""
+        print(f"coaxprop sweep: {stats.n_points} points, {stats.computed} computed now, "
+              f"{stats.resumed} already in {args.out}{failed}", file=sys.stderr)
+    return 0
+
+
 def cmd_demo(args) -> int:
     from .demo import run_demo
 
@@ -76,7 +103,7 @@ def cmd_demo(args) -> int:
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return {"solve": cmd_solve, "demo": cmd_demo}[args.command](args)
+        return {"solve": cmd_solve, "sweep": cmd_sweep, "demo": cmd_demo}[args.command](args)
     except CaseError as e:
         print(f"error: {e.key}: {e.message}", file=sys.stderr)
         return 2
