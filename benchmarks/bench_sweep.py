@@ -1,0 +1,73 @@
+"""`coaxprop sweep` of 10,000 points as a whole process (a benchmark, not a test):
+python benchmarks/bench_sweep.py [--repeat N]
+
+Times `python -m coaxprop sweep` (interpreter start and imports included) with time.perf_counter
+around subprocess.run: Harrington rotor 1 (the built-in case, 50 sections), 100 flight speeds x
+100 collectives, batched, written to a fresh CSV each time. Best of the repeats (other load on the
+machine only slows a run), with the import time alone for reference.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.abspath(os.path.join(HERE, "..", "src"))
+VARY = ["--vary", "flight.velocity_m_s=0:20:100", "--vary", "rotor.rotor1.collective_deg=2:12:100"]
+
+
+def _env():
+    return {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+
+
+def _best(cmd, repeat, before=None):
+    t_best = math.inf
+    for _ in range(repeat):
+        if before:
+            before()
+        t = time.perf_counter()
+        subprocess.run(cmd, env=_env(), check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        t_best = min(t_best, time.perf_counter() - t)
+    return t_best
+
+
+def measure(repeat: int = 5) -> float:
+    """Best wall time [s] of the 10,000-point sweep as a whole process."""
+    sys.path.insert(0, SRC)
+    from coaxprop.demo import builtin_case_path
+
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "sweep.csv")
+
+        def fresh():
+            if os.path.exists(out):
+                os.remove(out)
+
+        cmd = [sys.executable, "-m", "coaxprop", "sweep", builtin_case_path(), *VARY, "--out", out, "--quiet"]
+        t = _best(cmd, repeat, fresh)
+        with open(out) as f:
+            rows = sum(1 for _ in f) - 1
+        assert rows == 10_000, rows
+    return t
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    a = ap.parse_args()
+    t_import = _best([sys.executable, "-c", "import coaxprop.cli, coaxprop.sweep"], a.repeat)
+    t_python = _best([sys.executable, "-c", "pass"], a.repeat)
+    t = measure(a.repeat)
+    print(f"coaxprop sweep, 10,000 points (Harrington rotor 1, 50 sections), whole process: {t:.3f} s "
+          f"(best of {a.repeat}; target < 1.5 s)")
+    print(f"  of which interpreter start {t_python:.3f} s, imports (coaxprop.cli, coaxprop.sweep) "
+          f"{t_import - t_python:.3f} s")
+
+
+if __name__ == "__main__":
+    main()
