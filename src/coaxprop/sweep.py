@@ -480,8 +480,36 @@ def _solve_points(plan: Plan, points, values) -> BlockResult:
     return BlockResult(points, numbers, ok, errors)
 
 
+_MALLOC_TUNED = False
+
+
+def tune_malloc():
+    """Undo what MALLOC_TRIM_THRESHOLD_ does to the solver, once per process (glibc only).
+
+    dask.distributed starts its workers with MALLOC_TRIM_THRESHOLD_=65536 to give memory back to
+    the system. Setting it also switches off glibc's dynamic mmap threshold, so every array of
+    128 kB or more (the solver's temporaries over a few thousand elements) is mapped and unmapped
+    on each allocation: measured 3-5x slower per block in a worker. Raising the mmap and trim
+    thresholds (16 MB, 64 MB) brings the worker's speed back to the in-process speed. Only done
+    where the variable is set; the numbers do not change."""
+    global _MALLOC_TUNED
+    if _MALLOC_TUNED or "MALLOC_TRIM_THRESHOLD_" not in os.environ or not sys.platform.startswith("linux"):
+        return
+    _MALLOC_TUNED = True
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL("libc.so.6")
+        M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+        libc.mallopt(M_MMAP_THRESHOLD, 16 << 20)
+        libc.mallopt(M_TRIM_THRESHOLD, 64 << 20)
+    except (OSError, AttributeError):
+        pass
+
+
 def solve_blocks(plan: Plan, blocks) -> BlockResult:
     """Solve several blocks (one Dask task, one write)."""
+    tune_malloc()
     parts = [solve_block(plan, b) for b in blocks]
     if len(parts) == 1:
         return parts[0]
