@@ -632,8 +632,9 @@ class ResultsFile:
         expected = key_cells(self.plan, pts)
         for (p, cells, lineno), want in zip(batch, expected):
             if cells != want:
-                raise CaseError("--out", f"{self.path} line {lineno}: point {p} has {self.plan.columns[:len(self.plan.axes)]} = "
-                                f"{cells}, this sweep has {want}: a different sweep wrote it; give another --out")
+                keys = ",".join(a.key for a in self.plan.axes)
+                raise CaseError("--out", f"{self.path} line {lineno}: point {p} has {keys} = {cells}, this sweep "
+                                f"has {want}: a different sweep wrote it; give another --out")
         done[pts] = True
 
     def _truncate(self, size):
