@@ -149,6 +149,28 @@ def test_batched_and_per_point_paths_agree(single):
     np.testing.assert_allclose(a[ok], b[ok], rtol=1e-12, atol=0.0)
 
 
+def test_independent_rotors_are_batched_each_like_per_point(tmp_path):
+    """Two rotors without a coaxial pairing are solved apart, each rotor's block batched: the same
+    numbers as one solve_case per point (1e-12 relative, as above)."""
+    import dataclasses
+
+    from coaxprop.sweep import run
+
+    data = small("harrington_rotor1_coaxial.toml")
+    del data["coaxial"]
+    plan = make_plan(data, {"rotor.upper.rpm": (300, 400, 3), "flight.velocity_m_s": (0, 10, 2),
+                            "rotor.lower.collective_deg": (5, 9, 2)})
+    assert plan.batched
+    got = []
+    for p in (plan, dataclasses.replace(plan, batched=False, block_points=1)):
+        parts = []
+        run(p, lambda r, keep: parts.append(r))
+        got.append(np.concatenate([r.numbers for r in parts]))
+    a, b = got
+    assert np.array_equal(np.isnan(a), np.isnan(b))
+    np.testing.assert_allclose(a[~np.isnan(a)], b[~np.isnan(b)], rtol=1e-12, atol=0.0)
+
+
 def test_sweep_rows_equal_solve_case(single):
     """A sweep row is the solve_case result of that point (the per-point path: a geometry key)."""
     table = coaxprop.sweep(single, {"rotor.rotor1.radius_m": (3.81, 4.2, 2), "flight.velocity_m_s": (0, 10, 2)})
