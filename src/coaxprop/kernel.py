@@ -19,11 +19,16 @@ _tried = False
 _mode = None  # None: from the environment (COAXPROP_KERNEL = auto | numpy), else set_mode's
 
 
-def set_mode(mode: str) -> None:
+def set_mode(mode) -> None:
     """'auto' (use the compiled kernel where it applies) or 'numpy' (always the reference path).
-    The CLI's one-shot commands choose 'numpy': importing Numba costs more than it saves there."""
+    Every command uses the same path, so `solve` and `sweep` give the same numbers to the bit."""
     global _mode
     _mode = mode
+
+
+def get_mode():
+    """The mode set by set_mode, or None (then COAXPROP_KERNEL decides)."""
+    return _mode
 
 
 def available() -> bool:
