@@ -37,10 +37,18 @@ def loss(k_tip, k_hub, abs_sin):
     inv = 1.0 / max(abs_sin, 1e-300)
     F = 1.0
     if k_tip >= 0.0:
-        F = (2.0 / math.pi) * math.acos(math.exp(-k_tip * inv))
+        F = F * loss_factor(k_tip * inv)
     if k_hub >= 0.0:
-        F = F * (2.0 / math.pi) * math.acos(math.exp(-k_hub * inv))
+        F = F * loss_factor(k_hub * inv)
     return max(F, 1e-12)
+
+
+@jit
+def loss_factor(x):
+    """(2/pi) acos(exp(-x)), exactly 1 above x = 37 (bemt._loss_factor)."""
+    if x > 37.0:
+        return 1.0
+    return (2.0 / math.pi) * math.acos(math.exp(-x))
 
 
 @jit

@@ -133,12 +133,19 @@ def _loss(k, abs_sin_phi):
     k_tip, k_hub = k
     inv = 1.0 / np.maximum(abs_sin_phi, 1e-300)
     F = np.ones(np.shape(abs_sin_phi))  # no loss applied: F = 1 on every element
-    if k_tip is not None:
-        F = np.arccos(np.exp(-k_tip * inv))
-    if k_hub is not None:
-        F = F * np.arccos(np.exp(-k_hub * inv))
-    scale = (2.0 / np.pi) ** ((k_tip is not None) + (k_hub is not None))
-    return np.maximum(F * scale, F_FLOOR)
+    for kk in (k_tip, k_hub):
+        if kk is not None:
+            F = F * _loss_factor(kk * inv)
+    return np.maximum(F, F_FLOOR)
+
+
+LOSS_EXPONENT_ONE = 37.0  # (2/pi) acos(exp(-x)) rounds to 1 for x above this (exp(-37) = 8.5e-17)
+
+
+def _loss_factor(x):
+    """(2/pi) acos(exp(-x)), exactly 1 where x > LOSS_EXPONENT_ONE (the compiled kernel skips the
+    transcendental functions there; both paths use the same rule)."""
+    return np.where(x > LOSS_EXPONENT_ONE, 1.0, (2.0 / np.pi) * np.arccos(np.exp(-np.minimum(x, 1e300))))
 
 
 def turbulent_wake_g(s):
