@@ -8,26 +8,107 @@ from dataclasses import replace
 import numpy as np
 
 from .cases import Case, load_case
+from .errors import CaseError
+from .flow import Environment, FlightState, element_inflow
 from .coaxial import CoaxialOptions, CoaxialSolution, solve_coaxial
 from .results import case_result
 from .rotor import Rotor
-from .solver import RotorSolution, solve
+from .solver import RotorSolution, azimuths, solve
 
 TURBULENT_WAKE_WARNING = 0.05  # share of elements in the empirical band that earns a warning
+MACH_WARNING = 0.8  # section Mach number above which the analytic polar (no compressibility) is doubtful
+MACH_REFUSE = 1.0  # section Mach number above which a blade section is supersonic: refused
+VORTEX_RING_DESCENT = (0.25, 2.0)  # axial descent rates, in hover induced velocities v_h, of the vortex-ring
+                                  # state (Johnson, Helicopter Theory, sec. 4.2; Wolkovitch 1972)
+VORTEX_RING_IN_PLANE = 1.0  # in-plane speed [v_h] above which the ring is blown away (Wolkovitch's boundary)
+
+
+def arriving_tip_mach(rotor: Rotor, state: FlightState, environment: Environment) -> float:
+    """The largest Mach number of the air arriving at the blade tip, before any induction:
+    |(U_z, Omega R + U_theta)| / a over a revolution (freestream, wind, gusts, body rates)."""
+    psi = azimuths(36)
+    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, np.array([rotor.radius]), psi)
+    return float(np.hypot(uz, rotor.omega * rotor.radius + uth).max() / environment.speed_of_sound)
+
+
+def _supersonic(name: str, rpm: float, mach: float, what: str, environment: Environment) -> CaseError:
+    return CaseError(f"rotor.{name}.rpm", f"{what} reaches Mach {mach:.3g} (speed of sound "
+                     f"{environment.speed_of_sound:g} m/s): supersonic blade sections, where blade element "
+                     f"theory with an incompressible polar does not apply (limit Mach {MACH_REFUSE:g}); "
+                     f"lower the rpm or the airspeed (got {rpm:g})")
+
+
+def refuse_supersonic_tips(rotor: Rotor, state: FlightState, environment: Environment) -> None:
+    """CaseError naming rotor.NAME.rpm where the arriving flow at the tip is supersonic."""
+    m = arriving_tip_mach(rotor, state, environment)
+    if m > MACH_REFUSE:
+        raise _supersonic(rotor.name, rotor.rpm, m, "the tip speed with the flight speed", environment)
+
+
+def _polar_range(polar, name: str):
+    """A polar's declared validity range (reynolds_range or mach_range: (low, high) or a callable
+    returning it), or None where it declares none (the analytic polar: no Reynolds or Mach data)."""
+    rng = getattr(polar, name, None)
+    if callable(rng):
+        rng = rng()
+    if rng is None:
+        return None
+    lo, hi = (float(x) for x in rng)
+    return lo, hi
+
+
+def vortex_ring_warning(s: RotorSolution) -> str | None:
+    """The rotor descends along its axis at 0.25-2 hover induced velocities v_h = sqrt(T / (2 rho A))
+    with little in-plane flow: the vortex-ring state, whose unsteady recirculating wake no steady
+    momentum model represents (the band elements use Buhl's empirical curve)."""
+    if not s.thrust > 0.0:
+        return None
+    area = np.pi * s.rotor.radius ** 2
+    v_h = math.sqrt(s.thrust / (2.0 * s.environment.density * area))
+    descent = -float(s.freestream[2]) / v_h
+    in_plane = float(np.hypot(s.freestream[0], s.freestream[1])) / v_h
+    lo, hi = VORTEX_RING_DESCENT
+    if lo <= descent <= hi and in_plane < VORTEX_RING_IN_PLANE:
+        return (f"rotor {s.rotor.name}: axial descent at {descent:.2f} v_h (v_h = {v_h:.3g} m/s, in-plane "
+                f"{in_plane:.2f} v_h) is the vortex-ring state: the wake recirculates and the real thrust "
+                f"fluctuates; the steady result here is an empirical mean (Buhl), outside the model's validity")
+    return None
 
 
 def validity_warnings(s: RotorSolution) -> list[str]:
-    """Where the model is stretched, said plainly."""
+    """Where the model is stretched, said plainly; where it does not apply at all (supersonic
+    sections), CaseError naming rotor.NAME.rpm."""
     out = []
+    name = s.rotor.name
+    el = s.elements
     share = s.turbulent_wake_fraction
     if share > TURBULENT_WAKE_WARNING:
-        out.append(f"rotor {s.rotor.name}: {100 * share:.0f} % of the blade elements are in the turbulent-wake "
+        out.append(f"rotor {name}: {100 * share:.0f} % of the blade elements are in the turbulent-wake "
                    f"or vortex-ring state, where momentum theory fails; their loads come from Buhl's "
                    f"empirical curve and are outside the model's validity")
-    tip_mach = float(s.elements.mach.max())
-    if tip_mach > 0.8:
-        out.append(f"rotor {s.rotor.name}: section Mach number reaches {tip_mach:.2f}; the analytic polar has "
-                   f"no compressibility correction")
+    ring = vortex_ring_warning(s)
+    if ring:
+        out.append(ring)
+    mach = float(np.max(el.mach))
+    if mach > MACH_REFUSE:
+        raise _supersonic(name, s.rotor.rpm, mach, "the blade sections' resultant speed", s.environment)
+    mach_range = _polar_range(s.rotor.polar, "mach_range")
+    if mach_range is not None:
+        if mach > mach_range[1]:
+            out.append(f"rotor {name}: section Mach number reaches {mach:.2f}, above the polar's range "
+                       f"(up to {mach_range[1]:.3g})")
+    elif mach > MACH_WARNING:
+        out.append(f"rotor {name}: section Mach number reaches {mach:.2f}; the analytic polar has "
+                   f"no compressibility correction (trusted to Mach {MACH_WARNING:g})")
+    re_range = _polar_range(s.rotor.polar, "reynolds_range")
+    if re_range is not None:
+        re = np.asarray(el.reynolds)
+        lo, hi = re_range
+        outside = (re < lo) | (re > hi)
+        if np.any(outside):
+            out.append(f"rotor {name}: section Reynolds numbers {float(re.min()):.3g}-{float(re.max()):.3g} "
+                       f"leave the polar's data ({lo:.3g}-{hi:.3g}) at {100 * float(np.mean(outside)):.0f} % "
+                       f"of the blade elements; the polar is extrapolated there")
     return out
 
 
@@ -47,6 +128,8 @@ def solve_case_objects(case: Case):
 
     Returns (solutions in the case's rotor order, the CoaxialSolution or None, warnings)."""
     by_name = {r.name: r for r in case.rotors}
+    for r in case.rotors:  # refuse supersonic tips before spending a solve on them
+        refuse_supersonic_tips(r, case.flight, case.environment)
     coax = None
     solved = {}
     if case.coaxial is not None:
@@ -63,12 +146,35 @@ def solve_case_objects(case: Case):
     return solutions, coax, warnings
 
 
+COAXIAL_SPACING_R = (0.1, 1.0)  # spacings [R] the coupling was built for (module text of coaxial_warnings)
+WAKE_AGE_MAX = 4.0 * math.pi  # wake ages Landgrebe's prescribed wake was fitted over (two revolutions)
+
+
 def coaxial_warnings(c: CoaxialSolution) -> list[str]:
+    """Where the coaxial coupling is stretched.
+
+    Spacing: Landgrebe's prescribed hover wake was fitted to tip-vortex positions over about two
+    revolutions of wake age, and the coaxial data it is compared with (Harrington 0.16-0.19 R,
+    Dingeldein 0.16 R, later model rotors up to about 0.5 R) lie inside 0.1-1.0 R. Closer than 0.1 R
+    (or reached by the upper tip vortex before the next upper blade passes) the lower blades cut
+    through the upper blades' near wake, an unsteady blade-vortex interaction the steady mapping of
+    the contracted slipstream leaves out; farther than 1 R or beyond two revolutions r_c is
+    extrapolated."""
     out = []
-    h = c.options.spacing / c.upper.rotor.radius
-    if h > 1.0:
-        out.append(f"coaxial spacing {h:.2f} R exceeds the range Landgrebe's hover wake was fitted for "
-                   f"(wake ages up to about two revolutions); r_c is extrapolated")
+    R = c.upper.rotor.radius
+    h = c.options.spacing / R
+    psi_w = c.contraction.psi_w
+    lo, hi = COAXIAL_SPACING_R
+    if h > hi or psi_w > WAKE_AGE_MAX:
+        out.append(f"coaxial spacing {h:.3g} R (wake age {math.degrees(psi_w):.0f} deg) exceeds the range "
+                   f"Landgrebe's hover wake was fitted for (spacing up to {hi:g} R, wake ages up to about two "
+                   f"revolutions); r_c is extrapolated")
+    near = 2.0 * math.pi / c.upper.rotor.blade.blades
+    if h < lo or psi_w < near:
+        out.append(f"coaxial spacing {h:.3g} R (wake age {math.degrees(psi_w):.0f} deg) is below the range the "
+                   f"wake model was built for ({lo:g}-{hi:g} R, the upper tip vortex passing at least one blade "
+                   f"before it reaches the lower plane): the lower blades cut the upper rotor's near wake, an "
+                   f"unsteady interaction the steady slipstream mapping leaves out")
     if np.any(c.wake_offset):
         out.append("oblique flight: the upper wake is skewed rigidly by the in-plane flow (docs/coaxial.md); "
                    "no double section at its edge")

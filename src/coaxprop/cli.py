@@ -55,7 +55,7 @@ def cmd_solve(args) -> int:
     result = solve_case(args.case)
     from .results import summary_table
 
-    table = summary_table(result)
+    table = summary_table(result, warnings=False)
     if args.json == "-":
         print(table, file=sys.stderr)
         write_json(result, "-")
@@ -63,6 +63,8 @@ def cmd_solve(args) -> int:
         print(table)
         if args.json:
             write_json(result, args.json)
+    for w in result.get("warnings", []):  # on stderr in every mode, one line each
+        print(f"warning: {w}", file=sys.stderr)
     return 0
 
 

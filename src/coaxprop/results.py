@@ -98,8 +98,9 @@ def coaxial_result(c) -> dict:
             "history": c.history}
 
 
-def summary_table(result: dict) -> str:
-    """A readable table of the main results, one column per rotor."""
+def summary_table(result: dict, warnings: bool = True) -> str:
+    """A readable table of the main results, one column per rotor, and (warnings=True) the
+    validity warnings as `warning:` lines at its end."""
     names = list(result["rotors"])
     rows = [("thrust", "N", "thrust_N", "{:.6g}"), ("torque", "N m", "torque_Nm", "{:.6g}"),
             ("power", "W", "power_W", "{:.6g}"), ("rpm", "1/min", "rpm", "{:.6g}"),
@@ -130,6 +131,6 @@ def summary_table(result: dict) -> str:
         from .wingtip_result import summary_lines
 
         lines += summary_lines(result)
-    for w in result.get("warnings", []):
+    for w in result.get("warnings", []) if warnings else ():
         lines.append(f"warning: {w}")
     return "\n".join(lines)
