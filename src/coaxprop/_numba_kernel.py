@@ -4,7 +4,7 @@ import math
 import numpy as np
 from numba import njit
 
-jit = njit(cache=True, nogil=True)
+jit = njit(cache=True, nogil=True, error_model="numpy")  # x / 0 gives inf, as on the NumPy path (never ZeroDivisionError)
 
 
 @jit
