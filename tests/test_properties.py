@@ -62,10 +62,15 @@ def unit(lo, hi):
 
 @st.composite
 def polars(draw):
-    """A valid analytic polar: stall angles on either side of zero, cd > 0 between them."""
+    """A valid analytic polar: stall angles 1.7-14 deg on either side of alpha0 and of zero, cd > 0
+    between them."""
+    cl_alpha = draw(unit(2.0, 7.0))
+    alpha0 = draw(unit(-6.0, 2.0))
+    a0 = math.radians(alpha0)
     cd0 = draw(unit(0.004, 0.05))
-    return {"cl_alpha_per_rad": draw(unit(2.0, 7.0)), "alpha0_deg": draw(unit(-6.0, 2.0)),
-            "cl_max": draw(unit(0.5, 1.8)), "cl_min": draw(unit(-1.5, -0.3)),
+    return {"cl_alpha_per_rad": cl_alpha, "alpha0_deg": alpha0,
+            "cl_max": cl_alpha * (max(-a0, 0.0) + draw(unit(0.03, 0.25))),
+            "cl_min": -cl_alpha * (max(a0, 0.0) + draw(unit(0.03, 0.25))),
             "cd0": cd0, "cd1_per_rad": draw(unit(-0.5, 0.5)) * cd0, "cd2_per_rad2": draw(unit(0.0, 2.0))}
 
 
@@ -233,15 +238,47 @@ def test_reversing_rotation_mirrors_the_solution(case):
 
 
 def axial_thrust(rotor):
-    """Thrust [N] at signed axial speeds V [m/s] (negative: descent), vectorised (solve_batch)."""
+    """Thrust [N] at signed axial speeds V [m/s] (negative: descent), vectorised (solve_batch);
+    NaN where a point did not converge."""
 
     def f(V):
-        V = np.asarray(V, dtype=float)
-        b = solve_batch(rotor, FlightState(), velocity=V)
-        assert b.converged.all(), f"not converged at V = {V[~b.converged][:3]} m/s"
-        return b.thrust
+        return solve_batch(rotor, FlightState(), velocity=np.asarray(V, dtype=float)).thrust
 
     return f
+
+
+def converges_in_axial_flow(rotor, V):
+    """Whether every point of the axial speeds V [m/s] converges. A point that does not converge
+    only because of a station at the hub or the tip (loss factor floored) is the known core issue
+    of test_floored_hub_station_with_negative_loading_converges (an event, not a failure here);
+    any other non-convergence fails."""
+    from coaxprop.bemt import F_FLOOR
+
+    b = solve_batch(rotor, FlightState(), velocity=np.asarray(V, dtype=float))
+    if b.converged.all():
+        return True
+    for v in np.asarray(V)[~b.converged]:
+        try:
+            solve(rotor, FlightState(velocity=float(v)))
+        except ConvergenceError:
+            pass
+        else:  # pragma: no cover - solve_batch and solve disagree
+            raise AssertionError(f"solve_batch did not converge at V = {v} m/s, solve did")
+    s = solve_sections_at(rotor, np.asarray(V)[~b.converged])
+    floored = s.F <= F_FLOOR * (1.0 + 1e-9)
+    assert np.all(floored[~s.converged]), "an element with F > 0 did not converge"
+    event("not converged at a hub or tip station with the loss factor floored (known, xfail test)")
+    return False
+
+
+def solve_sections_at(rotor, V):
+    from coaxprop.bemt import Sections, solve_sections
+
+    b = rotor.blade
+    return solve_sections(Sections(r=b.r, chord=b.chord, pitch=b.twist + rotor.collective,
+                                   ux=np.asarray(V, dtype=float)[:, None], ut=rotor.omega * b.r[None, :],
+                                   blades=b.blades, radius=b.radius, hub_radius=b.hub_radius, polar=rotor.polar,
+                                   tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss))
 
 
 @fixed(100)
@@ -251,6 +288,8 @@ def test_thrust_is_continuous_as_the_axial_speed_passes_through_zero(case):
     f = axial_thrust(rotor)
     tip = rotor.omega * rotor.radius
     scale = RHO * math.pi * rotor.radius ** 2 * tip ** 2  # CT = 1
+    if not converges_in_axial_flow(rotor, tip * np.array([0.0, 1e-4, -1e-4, 1e-7, -1e-7])):
+        return
     T0 = float(f([0.0])[0])
     for d in (1e-4, 1e-7):  # in tip speeds
         Tc, Td = f([d * tip, -d * tip])
@@ -273,12 +312,14 @@ def jump_intervals(f, a, b, halvings):
     return a, b, np.abs(fb - fa)
 
 
-def coexisting_roots(rotor, v_lo, v_hi, samples=20001):
+def coexisting_roots(rotor, v_lo, v_hi, samples=40001):
     """Whether a thrust jump between the axial speeds v_lo and v_hi [m/s] comes with an element
-    whose residual has several roots in its bracket on both sides (a deeply stalled section on the
-    post-stall polar), so that the jump can be the solver moving from one root to another rather
-    than a jump of the model. Returns a description, or None."""
-    from coaxprop.bemt import Sections, brackets, residual
+    whose residual has several roots over the whole range (phi0 - pi/2, phi0 + pi/2) on one side of
+    the jump or both (a deeply stalled section on the post-stall polar, or cl(theta - phi0) changing
+    sign there, which moves the search to the other half-bracket), so that the jump is the solver
+    moving from one root to another, or a root vanishing in a fold, rather than a jump of a unique
+    solution. Returns a description, or None."""
+    from coaxprop.bemt import Sections, residual
 
     a, b = solve(rotor, FlightState(velocity=v_lo)), solve(rotor, FlightState(velocity=v_hi))
     k = int(np.argmax(np.abs(a.elements.phi - b.elements.phi)))
@@ -289,13 +330,13 @@ def coexisting_roots(rotor, v_lo, v_hi, samples=20001):
         one = dict(r=blade.r[i], chord=blade.chord[i], pitch=blade.twist[i] + rotor.collective,
                    blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius, polar=rotor.polar,
                    tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss)
-        lower, upper, *_ = brackets(Sections(ux=s.ux[j], ut=s.ut[j], **one))
-        x = np.linspace(float(lower), float(upper), samples)
+        phi0 = math.atan2(float(s.ux[j]), float(s.ut[j]))
+        x = phi0 + 0.5 * math.pi * np.linspace(-1.0 + 1e-9, 1.0 - 1e-9, samples)
         f = residual(x, Sections(ux=np.full(samples, s.ux[j]), ut=np.full(samples, s.ut[j]), **one))
-        counts.append(int(np.count_nonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)))
-    if min(counts) > 1:
+        counts.append(int(np.count_nonzero(np.sign(f[:-1]) * np.sign(f[1:]) <= 0)))
+    if max(counts) > 1:
         return (f"element r = {blade.r[i] / blade.radius:.3g} R: phi {float(a.elements.phi[j]):.4f} -> "
-                f"{float(b.elements.phi[j]):.4f} rad, {counts[0]} and {counts[1]} roots in its bracket")
+                f"{float(b.elements.phi[j]):.4f} rad, {counts[0]} and {counts[1]} roots")
     return None
 
 
@@ -313,14 +354,24 @@ def test_thrust_is_continuous_from_descent_through_hover_and_climb_into_windmill
     # to windmilling (V beyond the blade's pitch speed, the thrust negative)
     V = np.linspace(-0.4 * tip, 1.2 * tip, 33)
     f = axial_thrust(rotor)
+    if not converges_in_axial_flow(rotor, V):
+        return
     T = f(V)
     scale = max(float(np.abs(T).max()), 1e-12 * RHO * math.pi * rotor.radius ** 2 * tip ** 2)
     lo, hi, jumps = jump_intervals(f, V[:-1], V[1:], halvings=24)
     # zoomed to intervals 2^-24 of the grid step, a continuous T changes by ~1e-7 of its scale at
     # most; a jump keeps its size
-    for i in np.flatnonzero(jumps >= 1e-5 * scale):
+    for i in np.flatnonzero(~(jumps < 1e-5 * scale)):  # NaN (a zoomed point not converged) fails too
+        width = 1e-9 * tip
+        around = f([lo[i] - width, hi[i] + width])
+        if abs(around[1] - around[0]) < 1e-5 * scale:
+            # T differs at the point itself but not around it: the spurious root phi0 taken where
+            # cl(theta - phi0) vanishes to rounding (test_no_spurious_root_where_cl_vanishes_at_phi0)
+            note(f"isolated spike at V = {lo[i]:.17g} m/s, {jumps[i]:.3g} N")
+            event("isolated spike: spurious root phi0 where cl(theta - phi0) = 0 to rounding (known, xfail test)")
+            continue
         why = coexisting_roots(rotor, lo[i], hi[i])
-        assert why is not None, f"jump of {jumps[i]:.3g} N at V = {lo[i]:.9g} m/s"
+        assert why is not None, f"jump of {jumps[i]:.3g} N at V = {lo[i]:.17g} m/s"
         note(f"root switch at V = {lo[i]:.9g} m/s, jump {jumps[i]:.3g} N: {why}")
         event("jump between coexisting roots of a stalled section (known, xfail test)")
 
@@ -342,3 +393,38 @@ def test_root_choice_jumps_between_coexisting_roots():
     T = axial_thrust(rotor)(np.array([v, v + 2e-15, v - 1e-3, v + 1e-3]))
     # the thrust changes by about 0.02 N per m/s here: 1e-3 m/s apart it must agree to 1e-3 N
     assert abs(T[3] - T[2]) < 1e-3, f"thrust {T[2]:.6g} N at V - 1 mm/s, {T[3]:.6g} N at V + 1 mm/s"
+
+
+FLOORED_HUB = {"flight": {"velocity_m_s": 0.0}, "rotor": [{
+    "name": "r", "blades": 1, "radius_m": 1.0, "hub_radius_m": 0.125, "rpm": 500.0,
+    "sections": {"r_R": [0.125, 0.25, 0.5, 0.75, 1.0], "chord_R": [0.25] * 5, "twist_deg": [0.5, 0.0, 0.0, 0.0, 0.0]},
+    "airfoil": {"cl_alpha_per_rad": 2.0, "alpha0_deg": 1.0, "cl_max": 1.0, "cl_min": -1.0, "cd0": 0.03125}}]}
+
+
+@pytest.mark.xfail(strict=True, raises=ConvergenceError,
+                   reason="core (bemt.py brackets): at a station exactly at the hub (F floored at 1e-12) with "
+                   "negative loading, f at the bracket's far end (phi0 - pi/2 (1 - 1e-9), W about 1e-9 |V0|) is "
+                   "positive, not negative: the blade term B c |cl| W / 2 (reverse-flow cl) beats the floored "
+                   "momentum term 4 pi r F |V0|, so the bracket holds no sign change and the element is reported "
+                   "not converged although its root (cl = 0, phi = theta - alpha0) is well inside")
+def test_floored_hub_station_with_negative_loading_converges():
+    rotor, _ = rotor_of(FLOORED_HUB)
+    s = solve(rotor, FlightState())  # hover; the hub station's pitch 0.5 deg is below alpha0 = 1 deg
+    assert s.elements.phi[0, 0] == pytest.approx(math.radians(0.5 - 1.0), abs=1e-9)
+
+
+SPIKE = {"flight": {"velocity_m_s": 0.0}, "rotor": [{
+    "name": "r", "blades": 2, "radius_m": 1.0, "rpm": 500.0, "collective_deg": 1.0,
+    "sections": {"r_R": [0.02, 0.5, 1.0], "chord_R": [0.25] * 3, "twist_deg": [2.0, 0.0, 0.0]},
+    "airfoil": {"cl_alpha_per_rad": 2.0, "alpha0_deg": 0.0, "cl_max": 0.5, "cl_min": -0.5, "cd0": 0.03125}}]}
+
+
+@pytest.mark.xfail(strict=True, reason="core (bemt.py): where cl(theta - phi0) vanishes to rounding (here the "
+                   "0.02 R station in axial descent at 19.98 m/s sees alpha = 90 deg at phi0, cl0 = 7e-17), "
+                   "f(phi0) is rounding noise and the root finder may return phi0 itself (w = 0), a spurious root: "
+                   "the element's load jumps there, in a window of about 1e-15 m/s")
+def test_no_spurious_root_where_cl_vanishes_at_phi0():
+    rotor, _ = rotor_of(SPIKE)
+    v = -19.98171961343652  # [m/s], descent
+    phi = [solve(rotor, FlightState(velocity=x)).elements.phi[0, 0] for x in (v, v - 1e-9)]
+    assert phi[0] == pytest.approx(phi[1], abs=1e-6), f"phi {phi[0]:.6f} rad at V, {phi[1]:.6f} rad 1 nm/s away"

@@ -156,10 +156,9 @@ def coaxial_warnings(c: CoaxialSolution) -> list[str]:
     Spacing: Landgrebe's prescribed hover wake was fitted to tip-vortex positions over about two
     revolutions of wake age, and the coaxial data it is compared with (Harrington 0.16-0.19 R,
     Dingeldein 0.16 R, later model rotors up to about 0.5 R) lie inside 0.1-1.0 R. Closer than 0.1 R
-    (or reached by the upper tip vortex before the next upper blade passes) the lower blades cut
-    through the upper blades' near wake, an unsteady blade-vortex interaction the steady mapping of
-    the contracted slipstream leaves out; farther than 1 R or beyond two revolutions r_c is
-    extrapolated."""
+    the lower blades cut through the upper blades' near wake, an unsteady blade-vortex interaction
+    the steady mapping of the contracted slipstream leaves out; farther than 1 R or beyond two
+    revolutions r_c is extrapolated."""
     out = []
     R = c.upper.rotor.radius
     h = c.options.spacing / R
@@ -169,12 +168,10 @@ def coaxial_warnings(c: CoaxialSolution) -> list[str]:
         out.append(f"coaxial spacing {h:.3g} R (wake age {math.degrees(psi_w):.0f} deg) exceeds the range "
                    f"Landgrebe's hover wake was fitted for (spacing up to {hi:g} R, wake ages up to about two "
                    f"revolutions); r_c is extrapolated")
-    near = 2.0 * math.pi / c.upper.rotor.blade.blades
-    if h < lo or psi_w < near:
-        out.append(f"coaxial spacing {h:.3g} R (wake age {math.degrees(psi_w):.0f} deg) is below the range the "
-                   f"wake model was built for ({lo:g}-{hi:g} R, the upper tip vortex passing at least one blade "
-                   f"before it reaches the lower plane): the lower blades cut the upper rotor's near wake, an "
-                   f"unsteady interaction the steady slipstream mapping leaves out")
+    if h < lo:
+        out.append(f"coaxial spacing {h:.3g} R is below the range the wake model was built for ({lo:g}-{hi:g} R): "
+                   f"the lower blades cut the upper rotor's near wake, an unsteady interaction the steady "
+                   f"slipstream mapping leaves out")
     if np.any(c.wake_offset):
         out.append("oblique flight: the upper wake is skewed rigidly by the in-plane flow (docs/coaxial.md); "
                    "no double section at its edge")
