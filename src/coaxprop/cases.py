@@ -51,6 +51,8 @@ def load_case(case: str | os.PathLike | dict) -> Case:
         raise CaseError("case", f"{path} is not valid TOML: {e}") from None
     except UnicodeDecodeError:
         raise CaseError("case", f"not a text (UTF-8) file, so not a TOML case file (got {show(path)})") from None
+    except ValueError as e:  # tomllib's integer conversion (e.g. more than 4300 digits)
+        raise CaseError("case", f"{path} is not valid TOML: {e}") from None
     except OSError as e:
         raise CaseError("case", f"cannot read {path}: {e.strerror}") from None
     return parse_case(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)

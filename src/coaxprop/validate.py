@@ -17,6 +17,8 @@ MISSING = object()
 
 def show(value: Any) -> str:
     """A short, readable rendering of a bad value for an error message."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
     text = repr(value) if isinstance(value, str) else str(value)
     if isinstance(value, (list, tuple)) and len(value) > 8:
         text = "[" + ", ".join(str(v) for v in value[:8]) + f", ... ({len(value)} values)]"
@@ -64,9 +66,9 @@ class Table:
             raise CaseError(k, f"must be a whole number (got {show(v)})")
         v = int(v)
         if ge is not None and v < ge:
-            raise CaseError(k, f"must be at least {ge} (got {v})")
+            raise CaseError(k, f"must be at least {ge} (got {show(v)})")
         if le is not None and v > le:
-            raise CaseError(k, f"must be at most {le} (got {v})")
+            raise CaseError(k, f"must be at most {le} (got {show(v)})")
         return v
 
     def string(self, name, default=MISSING, choices=None) -> str:
@@ -119,7 +121,7 @@ class Table:
 def check_number(key, v, *, gt=None, ge=None, lt=None, le=None) -> float:
     if not is_number(v):
         raise CaseError(key, f"must be a number (got {show(v)})")
-    v = float(v)
+    v = _float(key, v)
     if not math.isfinite(v):
         raise CaseError(key, f"must be a finite number (got {v})")
     if gt is not None and not v > gt:
@@ -139,6 +141,14 @@ def check_array(key, v) -> np.ndarray:
     for i, x in enumerate(v):
         if not is_number(x):
             raise CaseError(f"{key}[{i}]", f"must be a number (got {show(x)})")
-        if not math.isfinite(float(x)):
+        if not math.isfinite(_float(f"{key}[{i}]", x)):
             raise CaseError(f"{key}[{i}]", f"must be a finite number (got {x})")
-    return np.asarray(v, dtype=float)
+    return np.asarray([float(x) for x in v], dtype=float)
+
+
+def _float(key, v) -> float:
+    """float(v), refusing an integer too large for a float (TOML integers are unbounded in tomllib)."""
+    try:
+        return float(v)
+    except OverflowError:
+        raise CaseError(key, f"must be a finite number (got {show(v)})") from None
