@@ -130,8 +130,9 @@ def parse_mount(t: Table) -> Mount:
 def parse_rotor(raw: Any, index: int, base_dir: str) -> Rotor:
     t = Table(raw, f"rotor[{index}]")
     name = t.string("name", f"rotor{index + 1}")
-    if not name.strip() or any(c in name for c in ".=\n\t "):
-        raise CaseError(t.key("name"), f"must be a non-empty name without spaces, dots or '=' (got {show(name)})")
+    if not name.strip() or any(c in name for c in ".= ") or not name.isprintable():
+        raise CaseError(t.key("name"), f"must be a non-empty name of printable characters without spaces, dots "
+                        f"or '=' (got {show(name)})")
     t.path = f"rotor.{name}"
     blades = t.integer("blades", ge=1, le=100)
     radius = t.number("radius_m", gt=0.0, le=1000.0)
@@ -195,6 +196,10 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
     for key, double in (("insert_sections_r_R", False), ("double_sections_r_R", True)):
         if t.has(key):
             x = t.array(key)
+            if x.size > MAX_SECTIONS:
+                raise CaseError(t.key(key), f"at most {MAX_SECTIONS} sections (got {x.size})")
+            if np.unique(x).size < x.size:
+                raise CaseError(t.key(key), f"a radius is listed twice (got {show(x.tolist())})")
             for i, v in enumerate(x):
                 if not (blade.r[0] < v * radius < blade.r[-1]):
                     raise CaseError(f"{t.key(key)}[{i}]", f"must lie inside the blade, between "

@@ -19,6 +19,15 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
+def one_line(text: str) -> str:
+    """text with every character that is not printable (newlines, carriage returns, other line
+    and paragraph separators, controls) written as its escape, so an error stays one line even
+    when it quotes a key or name from the case file."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="coaxprop", description="Blade element momentum theory with swirl for propellers, "
                 "coaxial counter-rotating pairs and wingtip pushers.")
@@ -84,10 +93,10 @@ def main(argv=None) -> int:
     try:
         return {"solve": cmd_solve, "demo": cmd_demo}[args.command](args)
     except CaseError as e:
-        print(f"error: {e.key}: {e.message}", file=sys.stderr)
+        print(f"error: {one_line(e.key)}: {one_line(e.message)}", file=sys.stderr)
         return 2
     except ConvergenceError as e:
-        print(f"error: not converged: {e.message}", file=sys.stderr)
+        print(f"error: not converged: {one_line(e.message)}", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
