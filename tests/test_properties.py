@@ -136,10 +136,24 @@ def solve_or_refuse(case):
         result = coaxprop.solve_case(case)
     except (CaseError, ConvergenceError) as e:
         note(f"refused: {type(e).__name__}: {e}")
-        event(f"refused: {type(e).__name__} {e.key if isinstance(e, CaseError) else ''}")
+        event(f"refused: {type(e).__name__} {e.key if isinstance(e, CaseError) else station_kind(case, e)}")
         return None
     event("converged" + (" with warnings" if result["warnings"] else ""))
     return result
+
+
+def station_kind(case, e: ConvergenceError) -> str:
+    """'at a hub or tip station' where the first element that did not converge sits at the hub
+    radius or the tip (loss factor floored: the known core issue of
+    test_floored_hub_station_with_negative_loading_converges), else 'elsewhere'."""
+    import re
+
+    m = re.search(r"at r = ([-0-9.e+]+) m", e.message)
+    rotor = case["rotor"][0]
+    ends = [rotor["radius_m"], rotor.get("hub_radius_m", -1.0)]
+    if m and any(abs(float(m.group(1)) - x) <= 1e-5 * rotor["radius_m"] for x in ends):
+        return "at a hub or tip station (F floored; known, xfail test)"
+    return "elsewhere"
 
 
 def froude_efficiency(T, V, R):
@@ -332,7 +346,8 @@ def coexisting_roots(rotor, v_lo, v_hi, samples=40001):
                    tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss)
         phi0 = math.atan2(float(s.ux[j]), float(s.ut[j]))
         x = phi0 + 0.5 * math.pi * np.linspace(-1.0 + 1e-9, 1.0 - 1e-9, samples)
-        f = residual(x, Sections(ux=np.full(samples, s.ux[j]), ut=np.full(samples, s.ut[j]), **one))
+        with np.errstate(over="ignore", invalid="ignore"):
+            f = residual(x, Sections(ux=np.full(samples, s.ux[j]), ut=np.full(samples, s.ut[j]), **one))
         counts.append(int(np.count_nonzero(np.sign(f[:-1]) * np.sign(f[1:]) <= 0)))
     if max(counts) > 1:
         return (f"element r = {blade.r[i] / blade.radius:.3g} R: phi {float(a.elements.phi[j]):.4f} -> "
