@@ -305,7 +305,11 @@ def mutate(draw, data):
     if op == "delete":
         del parent[last]
     elif op == "scale" and isinstance(parent[last], (int, float)) and not isinstance(parent[last], bool):
-        parent[last] = parent[last] * draw(SCALES)
+        factor = draw(SCALES)
+        try:
+            parent[last] = parent[last] * factor
+        except OverflowError:  # an integer beyond the float range, from an earlier mutation
+            parent[last] = -parent[last]
     elif op == "add_key" and isinstance(parent[last], dict):
         parent[last][draw(UNICODE)] = draw(HOSTILE)
     elif op == "rename_key" and isinstance(parent, dict):
@@ -475,3 +479,34 @@ def test_real_command_on_hostile_files(run_cli, tmp_path, kind):
         return
     assert p.returncode == 2, p.stderr
     check_outcome(p.returncode, p.stdout, p.stderr)
+
+
+# ----------------------------------------------------------------------------------------------
+# what the fuzzer found, kept as plain regressions
+# ----------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("text,key", [
+    (SINGLE.replace("rpm = 3000.0", "rpm = 1" + "0" * 400), "rotor.main.rpm"),  # OverflowError, exit 1
+    (SINGLE.replace("twist_deg = [20.0, 10.0, 4.0]", "twist_deg = [20.0, 1" + "0" * 400 + ", 4.0]"),
+     "rotor.main.sections.twist_deg[1]"),
+    (SINGLE.replace("rpm = 3000.0", "rpm = " + "9" * 5000), "case"),  # tomllib's ValueError, exit 1
+    (SINGLE.replace("n_sections = 12", "insert_sections_r_R = [" + "0.5, " * 3000 + "0.6]"),
+     "rotor.main.insert_sections_r_R"),  # 3001 sections and a long solve
+    (SINGLE.replace("n_sections = 12", "insert_sections_r_R = [0.6, 0.6]"), "rotor.main.insert_sections_r_R"),
+])
+def test_regressions_found_by_the_fuzzer_are_one_error_line(tmp_path, keep_kernel_mode, text, key):
+    rc, out, err = run_in_process("solve", write_case(tmp_path, text))
+    assert rc == 2 and check_outcome(rc, out, err) == key, err
+
+
+@pytest.mark.parametrize("bad", ["\n", "\r", "\x1c", "\u2028", "\x85"])
+def test_a_key_with_a_line_break_still_gives_one_error_line(tmp_path, keep_kernel_mode, bad):
+    data = tomllib.loads(SINGLE)
+    data["rotor"][0][f"a{bad}b"] = 1.0
+    rc, out, err = run_in_process("solve", write_case(tmp_path, dump_toml(data)))
+    assert rc == 2 and len(err.splitlines()) == 1 and err.startswith("error: rotor.main.a"), repr(err)
+
+
+def test_rotor_name_with_a_control_character_is_refused(tmp_path, keep_kernel_mode):
+    rc, out, err = run_in_process("solve", write_case(tmp_path, SINGLE.replace('name = "main"', 'name = "ma\\u001cin"')))
+    assert rc == 2 and check_outcome(rc, out, err) == "rotor[0].name"

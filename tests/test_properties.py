@@ -443,3 +443,23 @@ def test_no_spurious_root_where_cl_vanishes_at_phi0():
     v = -19.98171961343652  # [m/s], descent
     phi = [solve(rotor, FlightState(velocity=x)).elements.phi[0, 0] for x in (v, v - 1e-9)]
     assert phi[0] == pytest.approx(phi[1], abs=1e-6), f"phi {phi[0]:.6f} rad at V, {phi[1]:.6f} rad 1 nm/s away"
+
+
+def test_tiny_negative_tip_pitch_in_hover_solves_on_both_kernels():
+    """Found by the first property test: the compiled kernel raised ZeroDivisionError where the
+    NumPy path clips the first guess (2 c / (b - sqrt(b^2 + 4 A c)) with c -> -0)."""
+    from coaxprop import kernel
+
+    case = {"rotor": [{"name": "r", "blades": 1, "radius_m": 1.0, "rpm": 500.0,
+                       "sections": {"r_R": [0.02, 1.0], "chord_R": [0.25, 0.25], "twist_deg": [0.0, -5e-133]},
+                       "airfoil": {"cl_alpha_per_rad": 2.0, "alpha0_deg": 0.0, "cl_max": 1.0, "cl_min": -1.0,
+                                   "cd0": 0.03125}}]}
+    before = kernel._mode
+    try:
+        torques = []
+        for mode in ("auto", "numpy"):
+            kernel.set_mode(mode)
+            torques.append(coaxprop.solve_case(case)["rotors"]["r"]["torque_Nm"])
+    finally:
+        kernel.set_mode(before)
+    assert torques[0] == pytest.approx(torques[1], rel=1e-9)
