@@ -54,6 +54,15 @@ class StationPolars:
             parts.append((polar, where, w[k, where]))
         return BoundStationPolars(n_sections=w.shape[1], parts=tuple(parts))
 
+    @property
+    def reynolds_range(self):
+        """The Reynolds numbers all stations' data cover (None if none declares a range)."""
+        return _common_range(self.polars, "reynolds_range")
+
+    @property
+    def mach_range(self):
+        return _common_range(self.polars, "mach_range")
+
     def __call__(self, alpha, reynolds=None, mach=None):
         raise TypeError("a polar with several airfoil stations must be bound to the sections first: "
                         "use polar.at_radii(r_R)(alpha, reynolds, mach)")
@@ -130,3 +139,10 @@ class BoundMergedTables:
         if t.axis != "mach" and mach is not None:
             cl = cl / prandtl_glauert_beta(mach)
         return cl, cd
+
+
+def _common_range(polars, name):
+    ranges = [r for r in (getattr(p, name, None) for p in polars) if r is not None and not callable(r)]
+    if not ranges:
+        return None
+    return (max(r[0] for r in ranges), min(r[1] for r in ranges))

@@ -19,6 +19,15 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
+def one_line(text: str) -> str:
+    """text with every character that is not printable (newlines, carriage returns, other line
+    and paragraph separators, controls) written as its escape, so an error stays one line even
+    when it quotes a key or name from the case file."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="coaxprop", description="Blade element momentum theory with swirl for propellers, "
                 "coaxial counter-rotating pairs and wingtip pushers.")
@@ -71,7 +80,7 @@ def cmd_solve(args) -> int:
     result = solve_case(args.case)
     from .results import summary_table
 
-    table = summary_table(result)
+    table = summary_table(result, warnings=False)
     if args.json == "-":
         print(table, file=sys.stderr)
         write_json(result, "-")
@@ -79,6 +88,8 @@ def cmd_solve(args) -> int:
         print(table)
         if args.json:
             write_json(result, args.json)
+    for w in result.get("warnings", []):  # on stderr in every mode, one line each
+        print(f"warning: {w}", file=sys.stderr)
     return 0
 
 
@@ -106,10 +117,10 @@ def main(argv=None) -> int:
     try:
         return {"solve": cmd_solve, "sweep": cmd_sweep, "demo": cmd_demo}[args.command](args)
     except CaseError as e:
-        print(f"error: {e.key}: {e.message}", file=sys.stderr)
+        print(f"error: {one_line(e.key)}: {one_line(e.message)}", file=sys.stderr)
         return 2
     except ConvergenceError as e:
-        print(f"error: not converged: {e.message}", file=sys.stderr)
+        print(f"error: not converged: {one_line(e.message)}", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)

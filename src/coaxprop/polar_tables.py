@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .compressibility import prandtl_glauert_beta
+from .compressibility import MACH_LIMIT, prandtl_glauert_beta
 from .polars import _viterna
 
 GRID_STEPS_DEG = (1.0, 0.5, 0.25, 0.2, 0.125, 0.1)  # candidate uniform alpha steps, coarsest first
@@ -260,6 +260,20 @@ class TablePolar:
     @property
     def has_cm(self) -> bool:
         return self.cm_coef is not None
+
+    @property
+    def reynolds_range(self):
+        """(lowest, highest) Reynolds number of the data, or None where the layers carry none."""
+        known = [r for r in self.reynolds if r is not None]
+        return (min(known), max(known)) if known else None
+
+    @property
+    def mach_range(self):
+        """(lowest, highest) Mach number the polar is trusted at: the data's Mach layers, or up to
+        compressibility.MACH_LIMIT where Prandtl-Glauert corrects incompressible data."""
+        if self.axis == "mach":
+            return (float(self.nodes[0]), float(self.nodes[-1]))
+        return (0.0, MACH_LIMIT)
 
 
 def table_polar(layers, cd_max: float, source: str = "table", step_deg: float | None = None) -> TablePolar:
