@@ -171,9 +171,10 @@ def test_tip_station_converges_to_zero_lift():
                  ux=np.array([0.02]), ut=np.array([1.0]), blades=3, radius=1.0, hub_radius=0.1, polar=polar)
     s = solve_sections(p)
     assert s.converged.all()
-    # 1e-9 rad: F is floored at 1e-12, which leaves cl of order 1e-10
-    assert abs(s.phi[0] - (p.pitch[0] - polar.alpha0)) < 1e-9
-    assert abs(s.cl[0]) < 1e-8
+    # F is floored at 1e-6 (bemt.F_FLOOR), which leaves cl = 8 pi r F q w / (B c W), here about
+    # 4e-6: alpha within 1e-5 rad of alpha0 and |cl| below 1e-4 (a lift 1e-4 of the attached one)
+    assert abs(s.phi[0] - (p.pitch[0] - polar.alpha0)) < 1e-5
+    assert abs(s.cl[0]) < 1e-4
 
 
 # --------------------------------------------------------------------------------------------

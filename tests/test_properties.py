@@ -416,16 +416,13 @@ FLOORED_HUB = {"flight": {"velocity_m_s": 0.0}, "rotor": [{
     "airfoil": {"cl_alpha_per_rad": 2.0, "alpha0_deg": 1.0, "cl_max": 1.0, "cl_min": -1.0, "cd0": 0.03125}}]}
 
 
-@pytest.mark.xfail(strict=True, raises=ConvergenceError,
-                   reason="core (bemt.py brackets): at a station exactly at the hub (F floored at 1e-12) with "
-                   "negative loading, f at the bracket's far end (phi0 - pi/2 (1 - 1e-9), W about 1e-9 |V0|) is "
-                   "positive, not negative: the blade term B c |cl| W / 2 (reverse-flow cl) beats the floored "
-                   "momentum term 4 pi r F |V0|, so the bracket holds no sign change and the element is reported "
-                   "not converged although its root (cl = 0, phi = theta - alpha0) is well inside")
 def test_floored_hub_station_with_negative_loading_converges():
     rotor, _ = rotor_of(FLOORED_HUB)
     s = solve(rotor, FlightState())  # hover; the hub station's pitch 0.5 deg is below alpha0 = 1 deg
-    assert s.elements.phi[0, 0] == pytest.approx(math.radians(0.5 - 1.0), abs=1e-9)
+    # with F floored at 1e-6 the root is cl of order 1e-5 (8 pi r F q w / (B c W)), not exactly 0:
+    # alpha within 1e-4 rad of alpha0 (it once failed to converge: the bracket's far end had the
+    # wrong sign while F was floored at 1e-12)
+    assert s.elements.phi[0, 0] == pytest.approx(math.radians(0.5 - 1.0), abs=1e-4)
 
 
 SPIKE = {"flight": {"velocity_m_s": 0.0}, "rotor": [{

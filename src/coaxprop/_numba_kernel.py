@@ -40,7 +40,7 @@ def loss(k_tip, k_hub, abs_sin):
         F = F * loss_factor(k_tip * inv)
     if k_hub >= 0.0:
         F = F * loss_factor(k_hub * inv)
-    return max(F, 1e-12)
+    return max(F, 1e-6)  # bemt.F_FLOOR
 
 
 @jit

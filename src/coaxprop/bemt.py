@@ -28,7 +28,7 @@ Brackets. With phi0 = atan2(U_z, U_t) (where w = 0) and |V0| = hypot(U_z, U_t):
 f(phi0) = -(B c cl(theta - phi0) / 2) |V0|, and at phi0 +- pi/2 (where W = 0 and w = +-|V0|)
 f -> +-(4 pi r F |V0| q), with q > 0 there (q = 1 in hover, g(-1)/W -> infinity otherwise). So for
 positive loading (cl(theta - phi0) > 0) the root lies in (phi0, phi0 + pi/2), for negative loading
-in (phi0 - pi/2, phi0), for every arriving velocity, provided F > 0 (F is floored at 1e-12 at a
+in (phi0 - pi/2, phi0), for every arriving velocity, provided F > 0 (F is floored at 1e-6 at a
 tip or hub station, where the root becomes cl = 0). The root is found by Chandrupatla's method
 (inverse quadratic interpolation safeguarded by bisection), vectorised over every element.
 """
@@ -43,8 +43,8 @@ from .errors import ConvergenceError
 from .polars import AnalyticPolar
 from .swept_sections import swept_coefficients
 
-F_FLOOR = 1e-12
-TURBULENT_WAKE_MIN_F = 1e-6  # elements with less loss factor than this are not flagged (see _solve_flat)
+F_FLOOR = 1e-6  # the loss factor of a station exactly at the tip or hub (it carries no momentum)
+TURBULENT_WAKE_MIN_F = 1e-5  # elements with less loss factor than this are not flagged (see _solve_flat)
 BAND_EDGE = -2.5  # s = U_z / w_a at a = 0.4, where Buhl's curve leaves momentum theory
 _EPS_END = 1e-9  # bracket ends sit this fraction of pi/2 inside the W = 0 angle
 
@@ -111,7 +111,7 @@ def prandtl_loss(p: Sections, abs_sin_phi):
     """Prandtl's tip and hub loss factor with the local inflow angle (METHOD.md section 2):
 
     F_tip = (2/pi) acos(exp(-B (R - r) / (2 r sin|phi|))),
-    F_hub = (2/pi) acos(exp(-B (r - R_hub) / (2 R_hub sin|phi|))),   F = F_tip F_hub >= 1e-12.
+    F_hub = (2/pi) acos(exp(-B (r - R_hub) / (2 R_hub sin|phi|))),   F = F_tip F_hub >= 1e-6 (F_FLOOR).
     """
     return _loss(loss_exponents(p), abs_sin_phi)
 
