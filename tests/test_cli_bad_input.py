@@ -318,3 +318,21 @@ def test_geometry_file_gives_the_same_result_as_the_inline_table(run_cli, tmp_pa
         assert from_file[key] == pytest.approx(inline[key], rel=1e-12), key
     assert from_file["sections"]["r_R"] == pytest.approx(inline["sections"]["r_R"], rel=1e-12)
     assert from_file["sections"]["dT_dr_N_m"] == pytest.approx(inline["sections"]["dT_dr_N_m"], rel=1e-12)
+
+
+@pytest.mark.parametrize("key, value, got", [("kinematic_viscosity_m2_s", "5e-324", "e-324"),  # a denormal gave Re = inf
+                                             ("kinematic_viscosity_m2_s", "0.0", "0"),
+                                             ("density_kg_m3", "1e-300", "1e-300"),
+                                             ("density_kg_m3", "1e30", "1e+30"),
+                                             ("speed_of_sound_m_s", "1e-300", "1e-300")])
+def test_environment_outside_any_fluid_is_refused(solve_bad, key, value, got):
+    solve_bad(f"[environment]\n{key} = {value}\n\n" + BASE, f"environment.{key}", got=got)
+
+
+def test_water_is_an_environment(run_cli, tmp_path):
+    # a marine propeller: sea water, well inside the accepted ranges
+    (tmp_path / "case.toml").write_text("[environment]\ndensity_kg_m3 = 1025.0\nkinematic_viscosity_m2_s = 1.05e-6\n"
+                                        "speed_of_sound_m_s = 1500.0\n\n" + BASE.replace("rpm = 900.0", "rpm = 90.0"))
+    p = run_cli("solve", "case.toml", "--json", "-", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["rotors"]["main"]["thrust_N"] > 0.0

@@ -12,7 +12,7 @@ from .errors import CaseError
 from .flow import Environment, FlightState, element_inflow
 from .coaxial import CoaxialOptions, CoaxialSolution, solve_coaxial
 from .compressibility import MACH_LIMIT
-from .results import case_result
+from .results import case_result, check_finite
 from .rotor import Rotor
 from .solver import RotorSolution, azimuths, solve
 
@@ -189,6 +189,9 @@ def solve_case(case: str | os.PathLike | dict) -> dict:
     if parsed.wing is not None:  # a propeller behind a wing tip (wingtip.py)
         from .wingtip_result import solve_wingtip_case
 
-        return solve_wingtip_case(parsed)
-    solutions, coax, warnings = solve_case_objects(parsed)
-    return case_result(solutions, warnings, coax)
+        result = solve_wingtip_case(parsed)
+    else:
+        solutions, coax, warnings = solve_case_objects(parsed)
+        result = case_result(solutions, warnings, coax)
+    check_finite(result)
+    return result

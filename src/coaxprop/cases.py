@@ -94,9 +94,12 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
 
 
 def parse_environment(t: Table) -> Environment:
-    env = Environment(density=t.number("density_kg_m3", 1.225, gt=0.0),
-                      viscosity=t.number("kinematic_viscosity_m2_s", 1.46e-5, gt=0.0),
-                      speed_of_sound=t.number("speed_of_sound_m_s", 340.3, gt=0.0))
+    # Bounds wide enough for any fluid a propeller runs in (air at 40 km ~0.004 kg/m^3 to sea water;
+    # liquid metals ~1e-7 m^2/s to thin air ~1e-3 m^2/s) but narrow enough that Reynolds and Mach
+    # numbers stay finite: a denormal viscosity gave Re = inf.
+    env = Environment(density=t.number("density_kg_m3", 1.225, ge=1e-4, le=2e4),
+                      viscosity=t.number("kinematic_viscosity_m2_s", 1.46e-5, ge=1e-8, le=1.0),
+                      speed_of_sound=t.number("speed_of_sound_m_s", 340.3, ge=10.0, le=1e4))
     t.finish()
     return env
 

@@ -7,12 +7,27 @@ import numpy as np
 
 from .metrics import (figure_of_merit, propeller_coefficients, propulsive_efficiency,
                       rotorcraft_coefficients)
+from .errors import ConvergenceError
 from .solver import RotorSolution
 
 
 def _f(x):
     """A JSON number, or None for a quantity that is not defined."""
     return None if x is None else float(x)
+
+
+def check_finite(result, path: str = "result") -> None:
+    """Refuse a result holding an infinite or NaN number (undefined quantities are None): it is a
+    state the model did not represent, reported as a ConvergenceError naming the field."""
+    if isinstance(result, dict):
+        for k, v in result.items():
+            check_finite(v, f"{path}.{k}")
+    elif isinstance(result, (list, tuple)):
+        for i, v in enumerate(result):
+            check_finite(v, f"{path}[{i}]")
+    elif isinstance(result, float) and not math.isfinite(result):
+        raise ConvergenceError(f"{path} is not a finite number (got {result}): the model cannot "
+                               "represent this state; check the case's values")
 
 
 def rotor_result(s: RotorSolution) -> dict:
