@@ -216,6 +216,32 @@ def polar_sensitivity():
     return rows
 
 
+def neuralfoil_polar():
+    """The same comparison with a NeuralFoil polar at each section's Reynolds number instead of the
+    analytic one: NACA 4412 with n_crit 7, the polar validated on the APC 10x5 (docs/polars.md).
+    Its stall is gradual, so the 15-17 m/s band of the analytic polar's abrupt stall goes away."""
+    import tomllib
+
+    with open(builtin_case_path("wingtip_8x6.toml"), "rb") as f:
+        raw = tomllib.load(f)
+    raw["rotor"][0]["airfoil"] = {"neuralfoil": "naca4412", "n_crit": 7.0}
+    rotor = next(r for r in load_case(raw).rotors if r.name == BASE.propeller)
+    print("\n   NeuralFoil polar (NACA 4412, n_crit 7, as validated on the APC 10x5), wing A, 7200 rpm:")
+    sp = compare_over_speed(rotor, BASE, SPEEDS, ENV)
+    rp = compare_over_rpm(rotor, BASE, RPMS, 14.0, ENV)
+    print("     V [m/s]  CT_iso    CT_wt    dCT%   dCT abs   CP_iso    CP_wt    dCP%   eta_iso eta_wt  d_eta%")
+    for i, v in enumerate(sp["speed_m_s"]):
+        if v % 2:
+            continue
+        ci, cw, pi_, pw = sp["CT_isolated"][i], sp["CT_wingtip"][i], sp["CP_isolated"][i], sp["CP_wingtip"][i]
+        print(f"     {v:6.1f}   {ci:.5f}  {cw:.5f} {100 * (cw / ci - 1):+6.1f}   {cw - ci:.5f}   {pi_:.5f}  {pw:.5f} "
+              f"{100 * (pw / pi_ - 1):+6.1f}   {sp['eta_isolated'][i]:.4f} {sp['eta_wingtip'][i]:.4f} "
+              f"{sp['delta_eta_percent'][i]:+6.2f}")
+    print("     rpm (14 m/s):  " + "  ".join(f"{n:.0f}:{d:+.2f}%" for n, d in zip(rp["rpm"], rp["delta_eta_percent"])))
+    wingtip_comparison(sp, os.path.join(OUT, "wingtip_speed_wingA_neuralfoil.png"), "7200 rpm, wing A, NeuralFoil NACA 4412")
+    return {"speed": {k: v.tolist() for k, v in sp.items()}, "rpm": {k: v.tolist() for k, v in rp.items()}}
+
+
 def equal_thrust_study():
     print("\n4. Equal thrust, rpm trimmed in both (Brent on rpm): shaft power saved by the vortex")
     rows = []
@@ -272,6 +298,7 @@ def main():
     os.makedirs(OUT, exist_ok=True)
     summary = {"lifting_line": lifting_line_checks(), "figures_15_17": figures_15_17()}
     summary["model_choices"], summary["seed_power_rpm"] = model_choices()
+    summary["neuralfoil_polar"] = neuralfoil_polar()
     summary["equal_thrust"] = equal_thrust_study()
     summary["offset_and_yaw"] = offset_and_yaw()
     with open(os.path.join(OUT, "wingtip.json"), "w") as f:
