@@ -47,3 +47,62 @@ def test_compiled_kernel_accepts_a_warm_start_and_finds_the_same_root():
     cold = solve_sections(p)
     warm = solve_sections(p, phi_guess=cold.phi + 1e-4)
     np.testing.assert_allclose(warm.phi, cold.phi, rtol=0.0, atol=2e-12)
+
+
+def _table_layers(res, scales, alpha0):
+    from coaxprop.polar_tables import PolarLayer
+
+    a = np.radians(np.arange(-10.0, 14.01, 0.5))
+    base = AnalyticPolar(cl_alpha=6.0, alpha0=np.radians(alpha0), cl_max=1.3, cl_min=-0.9, cd0=0.01,
+                         cd1=0.0, cd2=0.6)
+    cl, cd = base(a)
+    return [PolarLayer(alpha=a, cl=k * cl, cd=cd / k, reynolds=re) for re, k in zip(res, scales)]
+
+
+def _tables():
+    from coaxprop.blade_polars import StationPolars
+    from coaxprop.polar_tables import PolarLayer, table_polar
+
+    re_axis = table_polar(_table_layers((3e4, 1e5, 5e5), (0.7, 0.85, 1.0), -3.0), cd_max=1.3)
+    other = table_polar(_table_layers((3e4, 1e5, 5e5), (0.8, 0.9, 1.05), 0.0), cd_max=1.25)
+    one = table_polar(_table_layers((2e5,), (1.0,), -2.0), cd_max=1.3)
+    a = np.radians(np.arange(-12.0, 12.01, 1.0))
+    mach_axis = table_polar([PolarLayer(alpha=a, cl=6.0 * a * f, cd=0.01 + 0.5 * a * a, mach=m)
+                             for m, f in ((0.0, 1.0), (0.3, 1.05), (0.6, 1.25))], cd_max=1.3)
+    blended = StationPolars(np.array([0.3, 0.8]), (re_axis, other))
+    return {"reynolds axis": re_axis, "one layer": one, "mach axis": mach_axis, "two stations blended": blended}
+
+
+TABLES = _tables()
+
+
+@pytest.mark.parametrize("name", sorted(TABLES))
+@settings(max_examples=25, derandomize=True, deadline=None)
+@given(ux=st.floats(-40.0, 60.0), omega_r=st.floats(5.0, 300.0), pitch=st.floats(-20.0, 60.0),
+       blades=st.integers(1, 6), hub=st.booleans())
+def test_compiled_and_numpy_roots_agree_with_table_polars(name, ux, omega_r, pitch, blades, hub):
+    # the compiled kernel evaluates table polars itself (Reynolds and Mach from each element's W,
+    # station blending, Prandtl-Glauert): the same roots as the NumPy path
+    from coaxprop.bemt import flatten
+
+    R = 0.3
+    radii = np.linspace(0.1 * R if hub else 0.05 * R, R, 15)
+    x = radii / R
+    p = Sections(r=radii, chord=0.1 * R * (1.2 - 0.5 * x), pitch=np.radians(pitch) / np.maximum(x, 0.3),
+                 ux=np.full(15, ux), ut=omega_r * x, blades=blades, radius=R,
+                 hub_radius=0.1 * R if hub else 0.0, polar=TABLES[name])
+    assert kernel.supports(flatten(p).polar, 15)
+    ref, fast = both(p)
+    assert ref.converged.all() and fast.converged.all()
+    np.testing.assert_allclose(fast.phi, ref.phi, rtol=0.0, atol=2e-12)
+    np.testing.assert_allclose(fast.dT, ref.dT, rtol=1e-9, atol=1e-9 * np.abs(ref.dT).max())
+    np.testing.assert_allclose(fast.reynolds, ref.reynolds, rtol=1e-9)
+
+
+def test_a_mixed_blade_of_analytic_and_table_polars_stays_on_the_numpy_path():
+    from coaxprop.bemt import bind_polar
+    from coaxprop.blade_polars import StationPolars
+
+    mixed = StationPolars(np.array([0.3, 0.8]), (TABLES["reynolds axis"],
+                                                 AnalyticPolar(5.7, 0.0, 1.2, -1.0, 0.01, 0.0, 0.5)))
+    assert not kernel.supports(bind_polar(mixed, np.linspace(0.2, 1.0, 9)), 9)

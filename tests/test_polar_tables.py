@@ -173,3 +173,30 @@ def test_solver_evaluates_the_table_at_each_elements_own_reynolds_and_mach_numbe
     assert np.allclose(el.reynolds, re, rtol=1e-14) and np.ptp(re) > 5e5  # root to tip, from the solution
     cl, cd = p(el.alpha, re, el.W / env.speed_of_sound)
     assert np.allclose(el.cl, cl, rtol=1e-13) and np.allclose(el.cd, cd, rtol=1e-13)
+
+
+def test_a_nan_angle_gives_nan_not_an_index_error(polar):
+    # the root finder evaluates elements that converged at a bracket end (f = 0 exactly, e.g. a
+    # symmetric section at zero pitch in hover) at a NaN angle; the table must pass it through
+    cl, cd = polar(np.array([np.nan, 0.05]), np.array([2e5, 2e5]), np.array([0.1, 0.1]))
+    assert np.isnan(cl[0]) and np.isnan(cd[0]) and np.isfinite(cl[1]) and np.isfinite(cd[1])
+
+
+def test_symmetric_table_at_zero_pitch_in_hover_solves_on_the_numpy_path():
+    from coaxprop import kernel
+    from coaxprop.bemt import Sections, solve_sections
+
+    a = np.radians(np.arange(-10.0, 10.01, 1.0))
+    sym = table_polar([PolarLayer(alpha=a, cl=2 * math.pi * a, cd=0.01 + 0.4 * a * a, reynolds=re)
+                       for re in (1e5, 1e6)], cd_max=1.3)
+    r = np.linspace(0.02, 0.3, 12)
+    p = Sections(r=r, chord=np.full(12, 0.03), pitch=np.zeros(12), ux=np.zeros(12), ut=400.0 * r, blades=2,
+                 radius=0.3, hub_radius=0.0, polar=sym)
+    before = kernel.get_mode()
+    kernel.set_mode("numpy")
+    try:
+        s = solve_sections(p)
+    finally:
+        kernel.set_mode(before)
+    assert s.converged.all()
+    assert np.allclose(s.cl, 0.0, atol=1e-9) and np.allclose(s.dT, 0.0, atol=1e-9)

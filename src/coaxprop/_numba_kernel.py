@@ -1,4 +1,12 @@
-"""Numba-compiled section root find for the analytic polar (see kernel.py). Imported lazily."""
+"""Numba-compiled section root find for the analytic polar and table polars (see kernel.py).
+Imported lazily.
+
+The polar travels as one tuple P = (kind, p, coef, n_int, axis, nodes, off0, off1, s, chord_nu,
+inv_a): kind 0 the analytic polar with parameters p; kind 1 table polars (polar_tables.py,
+blade_polars.BoundMergedTables) with cubic coefficients coef (rows, 4, 2) on n_int alpha
+intervals, layer axis (0 none, 1 log Reynolds number, 2 Mach number) with layer values nodes, per
+element the row offsets of its two airfoil stations and the outer one's weight s, chord / nu, and
+1 / speed of sound."""
 import math
 
 import numpy as np
@@ -33,6 +41,65 @@ def polar_cl(alpha, p):
 
 
 @jit
+def table_cl(alpha, W, e, P):
+    """cl of the table polars at alpha [rad] for element e at resultant speed W [m/s]: the cubic in
+    alpha on the uniform grid, linear between layers, blended between stations, Prandtl-Glauert for
+    a table without Mach data (TablePolar.__call__ and BoundMergedTables.__call__, same operations)."""
+    coef, n_int, axis, nodes = P[2], P[3], P[4], P[5]
+    if not math.isfinite(alpha):
+        return np.nan
+    x = alpha * (n_int / (2.0 * math.pi)) + 0.5 * n_int
+    x = x % n_int
+    i = min(int(x), n_int - 1)
+    t = x - i
+    u = 0.0
+    k0 = i
+    if axis != 0:
+        if axis == 1:
+            v = math.log(max(W * P[9][e], 1e-300))  # log Re; Re = 0 gives the first layer, as log(0) = -inf does
+        else:
+            v = W * P[10]
+        cnt = 0
+        for q in range(nodes.size):
+            if nodes[q] <= v:
+                cnt += 1
+        j = min(max(cnt - 1, 0), nodes.size - 2)
+        lo = nodes[j]
+        u = min(max((v - lo) / (nodes[j + 1] - lo), 0.0), 1.0)
+        k0 = i + j * n_int
+    o0, o1, s = P[6][e], P[7][e], P[8][e]
+    layered = axis != 0
+    c0 = _coefficient(coef, k0, n_int, o0, o1, 0, u, s, layered)
+    c1 = _coefficient(coef, k0, n_int, o0, o1, 1, u, s, layered)
+    c2 = _coefficient(coef, k0, n_int, o0, o1, 2, u, s, layered)
+    c3 = _coefficient(coef, k0, n_int, o0, o1, 3, u, s, layered)
+    cl = c0 + t * (c1 + t * (c2 + t * c3))
+    if axis != 2:
+        mach = min(max(W * P[10], 0.0), 0.7)  # compressibility.MACH_LIMIT
+        cl = cl / math.sqrt(1.0 - mach * mach)
+    return cl
+
+
+@jit
+def _coefficient(coef, k0, n_int, o0, o1, m, u, s, layered):
+    """Cubic coefficient m of cl: layer-interpolated rows of both stations, blended by s."""
+    a = coef[k0 + o0, m, 0]
+    b = coef[k0 + o1, m, 0]
+    if layered:
+        a = a + u * (coef[k0 + n_int + o0, m, 0] - a)
+        b = b + u * (coef[k0 + n_int + o1, m, 0] - b)
+    return a + s * (b - a)
+
+
+@jit
+def section_cl(alpha, W, e, P):
+    """cl of element e at alpha [rad] and resultant speed W [m/s], for either kind of polar."""
+    if P[0] == 0:
+        return polar_cl(alpha, P[1])
+    return table_cl(alpha, W, e, P)
+
+
+@jit
 def loss(k_tip, k_hub, abs_sin):
     inv = 1.0 / max(abs_sin, 1e-300)
     F = 1.0
@@ -52,11 +119,11 @@ def loss_factor(x):
 
 
 @jit
-def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, p):
+def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P):
     sin, cos = math.sin(phi), math.cos(phi)
     W = ux * sin + ut * cos
     w = ut * sin - ux * cos
-    cl = polar_cl(pitch - phi, p)
+    cl = section_cl(pitch - phi, max(W, 1e-300), e, P)
     abs_sin = abs(sin)
     F = loss(k_tip, k_hub, abs_sin)
     wa = w * cos
@@ -73,7 +140,7 @@ def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, p):
 
 
 @jit
-def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, p, xtol, maxiter):
+def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P, xtol, maxiter):
     if fa == 0.0:
         return a, True
     if fb == 0.0:
@@ -84,7 +151,7 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, p, xtol, ma
     xm = a if abs(fa) < abs(fb) else b
     for _ in range(maxiter):
         xt = a + t * (b - a)
-        ft = resid(xt, r, c, pitch, ux, ut, B, k_tip, k_hub, p)
+        ft = resid(xt, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P)
         if (ft > 0.0) == (fa > 0.0):
             cc, fc = a, fa
         else:
@@ -105,20 +172,20 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, p, xtol, ma
 
 
 @jit
-def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, pts):
-    """One element's root (bemt.py: brackets, first guess, narrowed bracket, Chandrupatla); gi is
+def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, P, xtol, maxiter, pts):
+    """Element e's root (bemt.py: brackets, first guess, narrowed bracket, Chandrupatla); gi is
     a warm-start angle or NaN; pts a scratch array of 6."""
     half = 0.5 * math.pi * (1.0 - 1e-9)
     k_tip = B * max(R - ri, 0.0) / (2.0 * ri) if tip_loss else -1.0
     k_hub = B * max(ri - Rhub, 0.0) / (2.0 * Rhub) if (hub_loss and Rhub > 0.0) else -1.0
     phi0 = math.atan2(uxi, uti)
     V0 = math.hypot(uxi, uti)
-    cl0 = polar_cl(th - phi0, p)
+    cl0 = section_cl(th - phi0, V0, e, P)
     positive = cl0 >= 0.0
     lower = phi0 if positive else phi0 - half
     upper = phi0 + half if positive else phi0
     # first guess: the closed-form BEMT linearised about phi0 (bemt.first_guess)
-    a_slope = max((cl0 - polar_cl(th - phi0 - 1e-3, p)) / 1e-3, 0.5)
+    a_slope = max((cl0 - section_cl(th - phi0 - 1e-3, V0, e, P)) / 1e-3, 0.5)
     half_bc = 0.5 * B * ci
     cq = half_bc * cl0
     d = 0.0
@@ -156,7 +223,7 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, p, xtol,
         fb = -0.5 * B * ci * cl0 * V0
     found = False
     for j in range(m):
-        fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+        fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P)
         if fj >= 0.0:
             b, fb = pts[j], fj
             found = True
@@ -165,16 +232,16 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, p, xtol,
     if not found:
         b = upper
         if positive:
-            fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+            fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P)
     if a == lower and not positive:
-        fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, p)
+        fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P)
     good = (fa <= 0.0 and fb >= 0.0) and math.isfinite(fa) and math.isfinite(fb)
-    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, p, xtol, maxiter)
+    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P, xtol, maxiter)
     return x, conv and good
 
 
 @jit
-def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, guess):
+def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, P, xtol, maxiter, guess):
     """Every element's root, one after another (small problems)."""
     n = r.size
     phi = np.empty(n)
@@ -183,12 +250,12 @@ def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxi
     for i in range(n):
         gi = guess[i] if guess.size == n else np.nan
         phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss, hub_loss,
-                                  p, xtol, maxiter, pts)
+                                  i, P, xtol, maxiter, pts)
     return phi, ok
 
 
 @njit(cache=True, nogil=True, parallel=True)
-def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, xtol, maxiter, guess):
+def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, P, xtol, maxiter, guess):
     """Every element's root, spread over the cores in blocks (large problems); the same roots as
     solve, bit for bit (each element's iteration is independent of the others)."""
     n = r.size
@@ -201,5 +268,5 @@ def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, p, x
         for i in range(ib * block, min(n, (ib + 1) * block)):
             gi = guess[i] if guess.size == n else np.nan
             phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss,
-                                      hub_loss, p, xtol, maxiter, pts)
+                                      hub_loss, i, P, xtol, maxiter, pts)
     return phi, ok

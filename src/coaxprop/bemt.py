@@ -40,7 +40,6 @@ import numpy as np
 
 from . import kernel
 from .errors import ConvergenceError
-from .polars import AnalyticPolar
 from .swept_sections import swept_coefficients
 
 F_FLOOR = 1e-6  # the loss factor of a station exactly at the tip or hub (it carries no momentum)
@@ -363,7 +362,7 @@ def solve_sections(p: Sections, xtol: float = 1e-12, maxiter: int = 100, phi_gue
     guess = None
     if phi_guess is not None and np.shape(phi_guess) == shape:
         guess = np.ravel(phi_guess)
-    if n <= CHUNK or (type(p.polar) is AnalyticPolar and not np.any(fp.sweep) and kernel.available()):
+    if n <= CHUNK or (not np.any(fp.sweep) and kernel.supports(fp.polar, n)):
         # the compiled kernel where it applies (it gives the same roots, on all cores for large
         # problems); else NumPy in chunks
         out = _solve_flat(fp, p.polar, xtol, maxiter, guess, compiled=True)
@@ -385,9 +384,10 @@ def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None, compiled=Fal
         return residual(x, subset(fp, polar, idx), tuple(None if e is None else e[idx] for e in k))
 
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        if compiled and type(polar) is AnalyticPolar and not np.any(fp.sweep) and kernel.available():
+        if compiled and not np.any(fp.sweep) and kernel.supports(fp.polar, fp.r.size):
             phi, ok = kernel.solve_roots(fp.r, fp.chord, fp.pitch, fp.ux, fp.ut, fp.blades, fp.radius,
-                                         fp.hub_radius, fp.tip_loss, fp.hub_loss, polar, xtol, maxiter, phi_guess)
+                                         fp.hub_radius, fp.tip_loss, fp.hub_loss, fp.polar, xtol, maxiter,
+                                         phi_guess, fp.viscosity, fp.speed_of_sound)
             bracketed = True
         else:
             lower, upper, phi0, cl0, V0 = brackets(fp)

@@ -1,10 +1,12 @@
-"""A compiled copy of the section root find (Numba), for the analytic polar.
+"""A compiled copy of the section root find (Numba), for the analytic polar and table polars.
 
 The same residual, brackets, first guess and Chandrupatla iteration as bemt.py, written per
 element so each element iterates only as long as it needs and no temporaries are made: one
 50-section operating point costs tens of microseconds instead of hundreds. bemt.py remains the
 reference: the NumPy path gives the same roots to the root tolerance (tests compare them), and it
-is used whenever Numba is not installed, the polar is not the analytic one, or COAXPROP_KERNEL=numpy.
+is used whenever Numba is not installed, the polar is neither the analytic one nor a table polar
+(polar_tables.TablePolar, or several on one grid blended along the blade), a section is swept, or
+COAXPROP_KERNEL=numpy.
 Compiled functions are cached on disk (Numba's cache), so only the first run on a machine compiles.
 """
 from __future__ import annotations
@@ -51,13 +53,56 @@ def available() -> bool:
 PARALLEL_ABOVE = 20000  # elements from which the roots are found on all cores
 
 
+def _int_zeros(n):
+    return np.zeros(n, dtype=np.int64)
+
+
+def polar_arguments(polar, chord, viscosity, speed_of_sound):
+    """The polar as the compiled kernel takes it (_numba_kernel's module docstring), or None where
+    the kernel does not evaluate this kind of polar. polar: bound to the flat elements."""
+    from .blade_polars import BoundMergedTables
+    from .polar_tables import TablePolar
+    from .polars import AnalyticPolar
+
+    n = chord.size
+    if type(polar) is AnalyticPolar:
+        params = np.array([polar.cl_alpha, polar.alpha0, polar.cl_max, polar.cl_min, polar.cd0, polar.cd1,
+                           polar.cd2, polar.cd_max], dtype=float)
+        return (0, params, np.zeros((1, 4, 2)), 1, 0, np.zeros(1), _int_zeros(1), _int_zeros(1), np.zeros(1),
+                np.zeros(1), 0.0)
+    if type(polar) is TablePolar:
+        table, off0, off1, s = polar, _int_zeros(n), _int_zeros(n), np.zeros(n)
+    elif type(polar) is BoundMergedTables and np.shape(polar.s) == (n,):
+        table = polar.template
+        off0, off1 = (np.ascontiguousarray(o, dtype=np.int64) for o in (polar.offset0, polar.offset1))
+        s = np.ascontiguousarray(polar.s, dtype=float)
+    else:
+        return None
+    coef = polar.coef if type(polar) is BoundMergedTables else table.coef
+    axis = {"none": 0, "reynolds": 1, "mach": 2}[table.axis]
+    return (1, np.zeros(8), np.ascontiguousarray(coef, dtype=float), int(table.n_int), axis,
+            np.ascontiguousarray(table.nodes, dtype=float), off0, off1, s,
+            np.ascontiguousarray(chord / viscosity, dtype=float), 1.0 / speed_of_sound)
+
+
+def supports(polar, n) -> bool:
+    """Whether the compiled kernel evaluates this polar (bound to n flat elements) and is available."""
+    from .blade_polars import BoundMergedTables
+    from .polar_tables import TablePolar
+    from .polars import AnalyticPolar
+
+    kinds = type(polar) in (AnalyticPolar, TablePolar) or (type(polar) is BoundMergedTables
+                                                           and np.shape(polar.s) == (n,))
+    return kinds and available()
+
+
 def solve_roots(r, chord, pitch, ux, ut, blades, radius, hub_radius, tip_loss, hub_loss, polar, xtol,
-                maxiter, phi_guess=None):
-    """Roots phi [rad] and convergence flags of flat element arrays (bemt.py's problem); large
-    problems are spread over the cores (the same roots, bit for bit)."""
+                maxiter, phi_guess=None, viscosity=1.46e-5, speed_of_sound=340.3):
+    """Roots phi [rad] and convergence flags of flat element arrays (bemt.py's problem; polar bound
+    to the elements, viscosity [m^2/s] and speed_of_sound [m/s] for a table polar's Reynolds and
+    Mach numbers); large problems are spread over the cores (the same roots, bit for bit)."""
     guess = np.empty(0) if phi_guess is None else np.ascontiguousarray(phi_guess, dtype=float)
-    params = np.array([polar.cl_alpha, polar.alpha0, polar.cl_max, polar.cl_min, polar.cd0, polar.cd1,
-                       polar.cd2, polar.cd_max], dtype=float)
+    P = polar_arguments(polar, chord, viscosity, speed_of_sound)
     fn = _compiled[1] if r.size > PARALLEL_ABOVE else _compiled[0]
     return fn(r, chord, pitch, ux, ut, float(blades), float(radius), float(hub_radius),
-                     bool(tip_loss), bool(hub_loss), params, float(xtol), int(maxiter), guess)
+              bool(tip_loss), bool(hub_loss), P, float(xtol), int(maxiter), guess)

@@ -213,7 +213,8 @@ class TablePolar:
         """Row indices into coef of the interval (and its neighbour layer), t, layer weight u."""
         x = np.asarray(alpha, dtype=float) * (self.n_int / (2.0 * np.pi)) + 0.5 * self.n_int
         x = x % self.n_int
-        i = np.minimum(x.astype(np.intp), self.n_int - 1)
+        with np.errstate(invalid="ignore"):  # a NaN angle gives NaN through t, not a bad index
+            i = np.clip(x.astype(np.intp), 0, self.n_int - 1)
         t = x - i
         if self.axis == "none":
             return i, None, t, None
