@@ -141,3 +141,24 @@ def test_table_polars_converge_in_reverse_flow_descent_and_oblique_flight(veloci
     assert np.isfinite(r["thrust_N"]) and np.isfinite(r["power_W"])
     if angle == 90.0:
         assert max(abs(a) for row in r["azimuthal"]["alpha_deg"] for a in row) > 90.0
+
+
+def test_cached_table_is_the_built_table_exactly_and_a_damaged_one_is_rebuilt(tmp_path, monkeypatch):
+    monkeypatch.setenv("COAXPROP_CACHE_DIR", str(tmp_path))
+    built = nfp.neuralfoil_polar(NACA0012, 1e5, 4e5, 1.3, model_size="xxsmall")
+    tables = list((tmp_path / "neuralfoil" / "tables").glob("*.npy"))
+    assert len(tables) == 1
+    loaded = nfp.neuralfoil_polar(NACA0012, 1e5, 4e5, 1.3, model_size="xxsmall")
+    assert loaded is not built
+    for name in ("coef", "cm_coef", "nodes"):
+        np.testing.assert_array_equal(getattr(loaded, name), getattr(built, name))
+    assert (loaded.n_int, loaded.axis, loaded.cd_max, loaded.alpha_range, loaded.reynolds, loaded.source) == \
+        (built.n_int, built.axis, built.cd_max, built.alpha_range, built.reynolds, built.source)
+    a = np.radians(np.linspace(-180.0, 180.0, 73))
+    np.testing.assert_array_equal(loaded(a, 2e5, 0.1)[0], built(a, 2e5, 0.1)[0])
+    # another CDmax is another table; a truncated file is rebuilt, never read as a wrong polar
+    other = nfp.neuralfoil_polar(NACA0012, 1e5, 4e5, 1.2, model_size="xxsmall")
+    assert other.cd_max == 1.2 and len(list((tmp_path / "neuralfoil" / "tables").glob("*.npy"))) == 2
+    tables[0].write_bytes(tables[0].read_bytes()[:-800])
+    again = nfp.neuralfoil_polar(NACA0012, 1e5, 4e5, 1.3, model_size="xxsmall")
+    np.testing.assert_array_equal(again.coef, built.coef)

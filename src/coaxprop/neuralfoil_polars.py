@@ -23,7 +23,9 @@ model size, NeuralFoil version), holding every Reynolds lattice point generated 
 are merged in; the file is replaced atomically) in $COAXPROP_CACHE_DIR or else ~/.cache/coaxprop, under `neuralfoil/`.
 The shape enters the key as its coordinates rounded to 1e-7 chord, so a NACA name and a file with
 the same points share entries. A rotor sweep reuses the lattice points it has already generated,
-and a second run imports neither NeuralFoil nor anything heavy.
+and a second run imports neither NeuralFoil nor anything heavy. The built table polar (Viterna
+extension and cubic coefficients, about 4 ms per airfoil to build) is cached beside it, under
+`neuralfoil/tables/`, keyed by the shape key, the Reynolds lattice span, CDmax and TABLE_FORMAT.
 """
 from __future__ import annotations
 
@@ -46,6 +48,7 @@ DEFAULT_N_CRIT = 9.0
 DEFAULT_MODEL_SIZE = "xlarge"
 MODEL_SIZES = ("xxsmall", "xsmall", "small", "medium", "large", "xlarge", "xxlarge", "xxxlarge")
 CACHE_FORMAT = 1
+TABLE_FORMAT = 1  # of the built tables' cache (raise when polar_tables.py builds tables differently)
 
 
 class NeuralFoilUnavailable(RuntimeError):
@@ -192,6 +195,24 @@ def neuralfoil_polar(coordinates, re_min: float, re_max: float, cd_max: float,
     cd_max: Viterna CDmax for the extrapolation (1.11 + 0.018 AR); n_crit: e^n transition
     amplification (9 = an average wind tunnel, 4-8 a turbulent one); xtr: forced transition
     positions (upper, lower) [x/c], 1.0 = free transition."""
+    source = f"NeuralFoil {model_size} {name} (n_crit {n_crit:g}, xtr {xtr[0]:g}/{xtr[1]:g})"
+    table_path = None
+    if use_cache:
+        ks = reynolds_lattice(re_min, re_max)
+        key = hashlib.sha256(json.dumps([shape_key(coordinates, n_crit, model_size, xtr), int(ks[0]), int(ks[-1]),
+                                         repr(float(cd_max)), TABLE_FORMAT]).encode()).hexdigest()[:32]
+        table_path = os.path.join(cache_dir(), "neuralfoil", "tables", f"{key}.npy")
+        cached = _load_table(table_path, source)
+        if cached is not None:
+            return cached
+    polar = _build_polar(coordinates, re_min, re_max, cd_max, n_crit, model_size, name, use_cache, xtr, source)
+    if table_path is not None:
+        _save_table(table_path, polar)
+    return polar
+
+
+def _build_polar(coordinates, re_min, re_max, cd_max, n_crit, model_size, name, use_cache, xtr, source):
+    """The TablePolar from NeuralFoil's numbers (generated or from the data cache)."""
     reynolds, data = neuralfoil_data(coordinates, re_min, re_max, n_crit, model_size, use_cache, xtr)
     if not all(np.all(np.isfinite(data[q])) for q in ("cl", "cd", "cm")) or np.any(data["cd"] <= 0.0):
         raise ValueError(f"NeuralFoil returned non-finite or non-positive coefficients for {name}")
@@ -201,4 +222,41 @@ def neuralfoil_polar(coordinates, re_min: float, re_max: float, cd_max: float,
         s = confident_range(data["confidence"][i])
         layers.append(PolarLayer(alpha=alpha[s], cl=data["cl"][i, s], cd=data["cd"][i, s], cm=data["cm"][i, s],
                                  reynolds=float(re), mach=0.0))
-    return table_polar(layers, cd_max, source=f"NeuralFoil {model_size} {name} (n_crit {n_crit:g}, xtr {xtr[0]:g}/{xtr[1]:g})")
+    return table_polar(layers, cd_max, source=source)
+
+
+_AXES = ("none", "reynolds", "mach")
+
+
+def _save_table(path, polar: TablePolar) -> None:
+    """The built table as one flat float64 .npy (one read to load it: building it costs ~4 ms per
+    airfoil, loading it ~0.1 ms): [n_int, axis, n_layers, cd_max, has_cm, rows], then the layer
+    nodes, the data's alpha ranges, the layers' Reynolds numbers, cl/cd and cm coefficients."""
+    n = len(polar.reynolds)
+    cm = polar.cm_coef.ravel() if polar.cm_coef is not None else np.zeros(0)
+    flat = np.concatenate([[polar.n_int, _AXES.index(polar.axis), n, polar.cd_max, polar.cm_coef is not None,
+                            polar.coef.shape[0]], polar.nodes, np.ravel(polar.alpha_range),
+                           [np.nan if r is None else r for r in polar.reynolds], polar.coef.ravel(), cm])
+    _save(path, flat)
+
+
+def _load_table(path, source):
+    """The TablePolar saved by _save_table, or None (missing or unreadable: it is rebuilt)."""
+    try:
+        flat = np.load(path, allow_pickle=False)
+        n_int, axis, n, cd_max, has_cm, rows = flat[:6]
+        n, rows, i = int(n), int(rows), 6
+        nodes = flat[i:i + (n if axis else 1)]
+        i += nodes.size
+        ranges, i = flat[i:i + 2 * n].reshape(n, 2), i + 2 * n
+        reynolds, i = flat[i:i + n], i + n
+        coef, i = flat[i:i + rows * 8].reshape(rows, 4, 2), i + rows * 8
+        cm = flat[i:i + rows * 4].reshape(rows, 4, 1) if has_cm else None
+        if (cm is not None and cm.size != rows * 4) or i + (rows * 4 if has_cm else 0) != flat.size:
+            return None
+        return TablePolar(coef=np.ascontiguousarray(coef), cm_coef=None if cm is None else np.ascontiguousarray(cm),
+                          n_int=int(n_int), axis=_AXES[int(axis)], nodes=np.array(nodes), cd_max=float(cd_max),
+                          source=source, alpha_range=tuple((float(a), float(b)) for a, b in ranges),
+                          reynolds=tuple(None if math.isnan(r) else float(r) for r in reynolds))
+    except (OSError, ValueError, IndexError, EOFError):
+        return None
