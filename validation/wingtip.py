@@ -218,7 +218,8 @@ def polar_sensitivity():
 
 def neuralfoil_polar():
     """The same comparison with a NeuralFoil polar at each section's Reynolds number instead of the
-    analytic one: NACA 4412 with n_crit 7, the polar validated on the APC 10x5 (docs/polars.md).
+    analytic one: NACA 4412 with n_crit 7, the polar checked against the APC 10x5 data (docs/polars.md; n_crit
+    was chosen against that data).
     Its stall is gradual, so the 15-17 m/s band of the analytic polar's abrupt stall goes away."""
     import tomllib
 
@@ -226,7 +227,7 @@ def neuralfoil_polar():
         raw = tomllib.load(f)
     raw["rotor"][0]["airfoil"] = {"neuralfoil": "naca4412", "n_crit": 7.0}
     rotor = next(r for r in load_case(raw).rotors if r.name == BASE.propeller)
-    print("\n   NeuralFoil polar (NACA 4412, n_crit 7, as validated on the APC 10x5), wing A, 7200 rpm:")
+    print("\n   NeuralFoil polar (NACA 4412, n_crit 7, as checked against the APC 10x5 data), wing A, 7200 rpm:")
     sp = compare_over_speed(rotor, BASE, SPEEDS, ENV)
     rp = compare_over_rpm(rotor, BASE, RPMS, 14.0, ENV)
     print("     V [m/s]  CT_iso    CT_wt    dCT%   dCT abs   CP_iso    CP_wt    dCP%   eta_iso eta_wt  d_eta%")
