@@ -615,3 +615,19 @@ def test_interference_of_an_ideal_pair_in_the_fully_contracted_slipstream():
         assert rel(c.lower.power, annulus_momentum_power(c.lower, c.lower.ux.mean(axis=0))) < 0.01
         kappas.append(kappa)
     assert kappas[1] < kappas[0]
+
+
+@pytest.mark.parametrize("velocity, angle, collective", [(2.0, 180.0, -20.0),  # descent, negative pitch
+                                                         (20.0, 0.0, 0.0)])     # windmilling in climb
+def test_torque_trim_that_settles_with_a_thrustless_upper_rotor_is_refused_not_a_convergence_failure(
+        velocity, angle, collective):
+    # the trim passes through thrustless states on a provisional wake; when it settles there, the
+    # prescribed wake cannot represent the pair: a refusal naming the rotor (was: 200 iterations
+    # with nothing changing, then ConvergenceError; found by validation/envelope.py)
+    d = case_dict(trim="torque")
+    d["flight"] = {"velocity_m_s": velocity, "inflow_angle_deg": angle}
+    for r in d["rotor"]:
+        r["collective_deg"], r["n_sections"], r["rpm"] = collective, 20, 33.0
+    with pytest.raises(CaseError, match="must produce thrust") as e:
+        coaxprop.solve_case(d)
+    assert e.value.key == "rotor.upper"

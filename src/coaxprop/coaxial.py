@@ -52,6 +52,7 @@ KAPPA_INT = {"torque": 1.2657, "none": 1.2808}  # Leishman & Ananthan's interfer
 # variables' limits. A feasible trim gains orders of magnitude in that many iterations; within
 # the floor a relaxed coupling may hold the residual for a while, so only the far-off count.
 TRIM_STALL_ITERATIONS = 20
+THRUSTLESS_ITERATIONS = 40  # trim passes with a thrustless upper rotor (in all) before the state is refused
 TRIM_STALL_GAIN = 1e-3
 TRIM_STALL_FLOOR = 1e-2
 
@@ -355,6 +356,7 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
     joint = options.acceleration == "broyden"
     jac = None
     last = None
+    thrustless = 0
     for it in range(1, options.max_iterations + 1):
         up_field = lower_induction_field(U_lz0 if options.coupling else 0.0, lower.radius, options)
         up_fields = [up_field, *extra_fields] if options.coupling else list(extra_fields)
@@ -375,6 +377,12 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
                    and abs(U_new - U_lz0) < options.tolerance * tip_speed)
         g = trim.residuals(su, sl) if trim.active else np.zeros(0)
         trimmed = not trim.active or bool(np.all(np.abs(g) <= 1e-9 * trim.scale(su, sl)))
+        thrustless += con.provisional
+        settled = trimmed and r_c is not None and abs(U_new - U_lz0) < options.tolerance * tip_speed
+        if con.provisional and (settled or thrustless >= THRUSTLESS_ITERATIONS):
+            # the trim settled, or keeps running, where the upper rotor has no thrust: a state the
+            # prescribed wake cannot represent, refused (CaseError) rather than iterated to the limit
+            wake_contraction(su, options)
         if coupled and trimmed:
             return CoaxialSolution(upper=su, lower=sl, options=options, contraction=con, wake_offset=offset,
                                    lower_mean_induced=U_new, iterations=it, history=history)
@@ -404,6 +412,8 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
             try:
                 step = -np.linalg.solve(jac, G)
             except np.linalg.LinAlgError:
+                if con.provisional:
+                    wake_contraction(su, options)  # the trim stuck where the upper rotor has no thrust
                 raise ConvergenceError("coaxial iteration: singular Jacobian of the coupled, trimmed "
                                        "problem (the trim variables do not change the residuals)") from None
             U_lz0 = (z[0] + step[0]) * tip_speed
