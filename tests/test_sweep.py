@@ -362,3 +362,20 @@ def test_dask_local_from_the_command_line(single, tmp_path):
     r = cli("sweep", single, *BATCHED, "--out", str(b), "--dask", "local", "--quiet")
     assert r.returncode == 0, r.stderr
     assert a.read_bytes() == b.read_bytes()
+
+
+def test_wingtip_sweep_solves_the_propeller_in_the_tip_vortex_as_solve_does():
+    # a [wing] case swept over airspeed: each row is the propeller in the wing's tip vortex, as
+    # `coaxprop solve` gives it (the sweep once solved the propeller alone, silently)
+    path = builtin_case_path("wingtip_8x6.toml")
+    table = coaxprop.sweep(path, {"flight.velocity_m_s": (10.0, 30.0, 3)})
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    data["rotor"][0]["geometry_file"] = "builtin:seed_8x6"
+    for i, v in enumerate((10.0, 20.0, 30.0)):
+        data["flight"]["velocity_m_s"] = v
+        result = coaxprop.solve_case(data)
+        wt, iso = result["rotors"]["pusher"], result["wingtip"]["isolated"]
+        assert table["converged"][i]
+        assert table["pusher.thrust_N"][i] == wt["thrust_N"] and table["pusher.power_W"][i] == wt["power_W"]
+        assert abs(wt["thrust_N"] / iso["thrust_N"] - 1.0) > 0.05  # the vortex matters at these speeds

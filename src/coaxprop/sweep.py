@@ -9,10 +9,11 @@ every point is computed from the same arrays each time and the CSV is bitwise re
 
 Two ways to solve a block:
 - batched: when the axes are only rotor rpm / collective and flight velocity / inflow angle of a
-  case without a coaxial pair, each rotor's block goes through solver.solve_batch at once;
-- per point: otherwise (coaxial pairs, geometry or air keys), each point's case is rebuilt from the
-  case file's values, validated (a refused point is a row with converged = 0 and the reason) and
-  solved by api.solve_case_objects.
+  case without a coaxial pair or a wing, each rotor's block goes through solver.solve_batch at once;
+- per point: otherwise (coaxial pairs, a wingtip propeller, geometry or air keys), each point's case
+  is rebuilt from the case file's values, validated (a refused point is a row with converged = 0
+  and the reason) and solved as `coaxprop solve` solves it (api.solve_case_objects, or the
+  propeller in the wing's tip vortex by wingtip_result.solve_wingtip_rotors).
 
 Rows are written in point order, one write per chunk of blocks, flushed; on a rerun the existing
 rows are read back (a torn last line is dropped), checked against this sweep, and only missing
@@ -237,7 +238,7 @@ def read_case_data(case) -> tuple[dict, str, str]:
 def inline_geometry_files(data: dict, base_dir: str) -> dict:
     """The case data with each rotor's geometry_file replaced by the sections it holds, so that
     workers (possibly on other machines) need no file and each point is parsed quickly."""
-    from .formats.geometry_files import read_geometry_file
+    from .formats.geometry_files import read_geometry_file, resolve_geometry_path
 
     rotors = data.get("rotor")
     if not isinstance(rotors, list):
@@ -245,9 +246,8 @@ def inline_geometry_files(data: dict, base_dir: str) -> dict:
     new = []
     for i, r in enumerate(rotors):
         if isinstance(r, dict) and isinstance(r.get("geometry_file"), str) and "sections" not in r:
-            path = r["geometry_file"]
-            full = path if os.path.isabs(path) else os.path.join(base_dir, path)
             key = f"rotor.{r.get('name', f'rotor{i + 1}')}.geometry_file"
+            full = resolve_geometry_path(r["geometry_file"], base_dir, key)  # "builtin:NAME" or a path
             g = read_geometry_file(full, key)
             kr, kc = ("r_R", "chord_R") if g.units == "r_R" else ("radius_m", "chord_m")
             r = {k: v for k, v in r.items() if k != "geometry_file"}
@@ -294,7 +294,7 @@ def make_plan(case, vary) -> Plan:
         raise CaseError("--vary", f"the sweep has {total} points; at most {MAX_POINTS}")
     for a in axes:
         check_axis(a, axes, data, base_dir, source)
-    batched = base.coaxial is None and all(batchable(a.path, data) for a in axes)
+    batched = base.coaxial is None and base.wing is None and all(batchable(a.path, data) for a in axes)
     names = tuple(r.name for r in base.rotors)
     if batched:
         per_point = max(_elements_per_point(r, base, axes) for r in base.rotors)
@@ -457,7 +457,12 @@ def _solve_points(plan: Plan, points, values) -> BlockResult:
         data = point_data(plan.data, plan.axes, [v[j] for v in values])
         try:
             case = parse_case(data, base_dir=plan.base_dir, source=plan.source)
-            solutions, _, _ = solve_case_objects(case)
+            if case.wing is not None:  # the wingtip propeller in the wing's tip vortex
+                from .wingtip_result import solve_wingtip_rotors
+
+                solutions, _ = solve_wingtip_rotors(case)
+            else:
+                solutions, _, _ = solve_case_objects(case)
         except CaseError as e:
             errors.append(f"refused: {e.key}: {e.message}")
             continue

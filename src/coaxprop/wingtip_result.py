@@ -95,10 +95,9 @@ def wing_warnings(ws: WingtipSolution) -> list[str]:
     return out
 
 
-def solve_wingtip_case(case) -> dict:
-    """Solve every rotor of a case with a [wing]; the wingtip propeller in the tip vortex."""
-    from .api import validity_warnings
-
+def solve_wingtip_rotors(case) -> tuple[list, WingtipSolution]:
+    """Every rotor of a case with a [wing] solved, the wingtip propeller in the tip vortex (in the
+    case's rotor order), and the wingtip solution (wing, vortex, propeller with and without it)."""
     setup = case.wing
     solutions, ws = [], None
     for r in case.rotors:
@@ -107,6 +106,14 @@ def solve_wingtip_case(case) -> dict:
             solutions.append(ws.with_vortex)
         else:
             solutions.append(solve(r, case.flight, case.environment))
+    return solutions, ws
+
+
+def solve_wingtip_case(case) -> dict:
+    """Solve every rotor of a case with a [wing]; the wingtip propeller in the tip vortex."""
+    from .api import validity_warnings
+
+    solutions, ws = solve_wingtip_rotors(case)
     warnings = [w for s in solutions for w in validity_warnings(s)] + wing_warnings(ws)
     result = case_result(solutions, warnings)
     result["wing"] = wing_result(ws)
