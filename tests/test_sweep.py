@@ -4,6 +4,7 @@ bit however it ran. The cases are Harrington rotor 1 (the package's built-in cas
 from __future__ import annotations
 
 import errno
+import math
 import importlib
 import os
 import signal
@@ -379,3 +380,77 @@ def test_wingtip_sweep_solves_the_propeller_in_the_tip_vortex_as_solve_does():
         assert table["converged"][i]
         assert table["pusher.thrust_N"][i] == wt["thrust_N"] and table["pusher.power_W"][i] == wt["power_W"]
         assert abs(wt["thrust_N"] / iso["thrust_N"] - 1.0) > 0.05  # the vortex matters at these speeds
+
+
+FEATURE_BASE = {
+    "flight": {"velocity_m_s": 4.0, "inflow_angle_deg": 25.0},
+    "rotor": [{"name": "p", "blades": 2, "radius_m": 0.2, "hub_radius_m": 0.02, "rpm": 6000.0, "n_sections": 12,
+               "sections": {"r_R": [0.15, 0.5, 1.0], "chord_R": [0.12, 0.1, 0.05], "twist_deg": [30.0, 15.0, 8.0]},
+               "airfoil": {"cl_alpha_per_rad": 5.7, "alpha0_deg": -3.0, "cl_max": 1.3, "cl_min": -0.8,
+                           "cd0": 0.012, "cd1_per_rad": 0.0, "cd2_per_rad2": 0.8}}]}
+OTHER_AIRFOIL = {"cl_alpha_per_rad": 6.1, "alpha0_deg": -1.0, "cl_max": 1.1, "cl_min": -0.9, "cd0": 0.015,
+                 "cd1_per_rad": 0.0, "cd2_per_rad2": 1.1}
+
+
+def _feature(name):
+    import copy
+
+    d = copy.deepcopy(FEATURE_BASE)
+    r, f = d["rotor"][0], d["flight"]
+    if name == "swept sections":
+        r["sections"]["sweep_deg"] = [0.0, 10.0, 25.0]
+    elif name == "airfoil stations":
+        r["airfoils"] = [{"r_R": 0.3, "airfoil": r.pop("airfoil")}, {"r_R": 0.9, "airfoil": OTHER_AIRFOIL}]
+    elif name == "mount, body rates, wind, gust":
+        r["mount"] = {"position_m": [0.1, 0.2, -0.05], "tilt_deg": 7.0}
+        f.update(body_rates_deg_s=[10.0, 5.0, -3.0], wind_m_s=[1.0, 2.0, 0.5], gust_m_s=[0.0, -0.5, 0.3])
+    elif name == "cw, no losses, azimuths set":
+        r.update(rotation="cw", tip_loss=False, hub_loss=False, azimuths=10)
+    elif name == "table polar from a CSV":
+        a = np.radians(np.arange(-12.0, 14.01, 1.0))
+        rows = "".join(f"{math.degrees(x):.1f},{5.9 * (x + 0.04):.6f},{0.011 + 0.7 * x * x:.6f},{re:g}\n"
+                       for re in (5e4, 3e5) for x in a)
+        return d, {"polar.csv": "alpha_deg,cl,cd,Re\n" + rows}
+    return d, {}
+
+
+@pytest.mark.parametrize("feature", ["swept sections", "airfoil stations", "mount, body rates, wind, gust",
+                                     "cw, no losses, azimuths set", "table polar from a CSV"])
+def test_batched_sweep_equals_solve_case_with_every_case_feature(feature, tmp_path):
+    # the batched path (rpm and speed varied) must carry every feature solve carries; it once
+    # dropped the swept sections' radial velocity, and ignored a [wing] (silently different numbers)
+    data, files = _feature(feature)
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+        data["rotor"][0].pop("airfoil", None)
+        data["rotor"][0]["airfoil"] = name
+    path = tmp_path / "case.toml"
+    path.write_text(_toml(data))
+    vary = {"flight.velocity_m_s": (0.0, 10.0, 3), "rotor.p.rpm": (4000.0, 7000.0, 2)}
+    assert make_plan(str(path), vary).batched
+    table = coaxprop.sweep(str(path), vary)
+    for i in range(6):
+        data["flight"]["velocity_m_s"] = float(table["flight.velocity_m_s"][i])
+        data["rotor"][0]["rpm"] = float(table["rotor.p.rpm"][i])
+        path.write_text(_toml(data))
+        res = coaxprop.solve_case(str(path))["rotors"]["p"]
+        for c in ("thrust_N", "torque_Nm", "power_W"):
+            np.testing.assert_allclose(table[f"p.{c}"][i], res[c], rtol=1e-12, atol=1e-12, err_msg=f"{feature}: {c}")
+
+
+def _toml(data) -> str:
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v + '"'
+        if isinstance(v, (list, tuple)):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        if isinstance(v, dict):
+            return "{ " + ", ".join(f"{k} = {value(x)}" for k, x in v.items()) + " }"
+        return repr(float(v)) if isinstance(v, float) else str(v)
+
+    out = ["[flight]\n" + "".join(f"{k} = {value(v)}\n" for k, v in data["flight"].items())]
+    for r in data["rotor"]:
+        out.append("[[rotor]]\n" + "".join(f"{k} = {value(v)}\n" for k, v in r.items()))
+    return "\n".join(out)

@@ -200,14 +200,15 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
                                                  FlightState(body_rates=state.body_rates), blade.r, r_eval, fields) == 1
         n_az = 1 if axisymmetric_rest and in_plane <= 1e-12 * rotor.radius * rpm.min() * np.pi / 30 else DEFAULT_ASYMMETRIC_AZIMUTHS
     psi = azimuths(n_az)
-    ux, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval, hub_velocity=v0)
+    ux, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval, hub_velocity=v0)
     omega = rpm * np.pi / 30.0
     ut = omega[:, None, None] * blade.r + uth
     p = Sections(r=blade.r, chord=blade.chord, pitch=blade.twist + collective[:, None, None], ux=ux, ut=ut,
                  blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
                  polar=rotor.polar, density=environment.density,
                  viscosity=environment.viscosity, speed_of_sound=environment.speed_of_sound,
-                 tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss)
+                 tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss, ur=ur,
+                 sweep=0.0 if blade.sweep is None else blade.sweep)  # as solve: swept sections see U_r
     el = solve_sections(p, xtol=xtol)
     wr = trapezoid_weights(blade.r)
     thrust = (el.dT @ wr).mean(axis=-1)
