@@ -454,3 +454,24 @@ def _toml(data) -> str:
     for r in data["rotor"]:
         out.append("[[rotor]]\n" + "".join(f"{k} = {value(v)}\n" for k, v in r.items()))
     return "\n".join(out)
+
+
+def test_one_azimuth_set_by_hand_is_refused_in_oblique_points_of_a_sweep(tmp_path):
+    # solve refuses azimuths = 1 where the inflow varies around the disk; a sweep must refuse the
+    # same points (it once solved them batched with one azimuth, silently)
+    import copy
+
+    from coaxprop.cases import load_case
+    from coaxprop.errors import CaseError
+    from coaxprop.solver import solve_batch
+
+    data = copy.deepcopy(FEATURE_BASE)
+    data["rotor"][0]["azimuths"] = 1
+    path = tmp_path / "case.toml"
+    path.write_text(_toml(data))
+    table = coaxprop.sweep(str(path), {"flight.inflow_angle_deg": (0.0, 30.0, 2)})
+    assert list(table["converged"]) == [True, False]
+    assert table["error"][1].startswith("refused: rotor.p.azimuths: one azimuth position cannot represent")
+    case = load_case(str(path))
+    with pytest.raises(CaseError, match="azimuths"):
+        solve_batch(case.rotors[0], case.flight, case.environment, inflow_angle=np.radians([0.0, 30.0]))

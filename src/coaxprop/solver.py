@@ -192,13 +192,18 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
                                                 vehicle_velocity=state.vehicle_velocity,
                                                 body_rates=state.body_rates), rotor.mount)
     v0 = rest + velocity[:, None] * np.stack([np.sin(angle), np.zeros_like(angle), np.cos(angle)], axis=1)
+    in_plane = np.hypot(v0[:, 0], v0[:, 1]).max()
+    axisymmetric_rest = choose_azimuth_count(rotor.replace(azimuths=None),
+                                             FlightState(body_rates=state.body_rates), blade.r, r_eval, fields) == 1
+    axisymmetric = axisymmetric_rest and in_plane <= 1e-12 * rotor.radius * rpm.min() * np.pi / 30
+    if rotor.azimuths == 1 and not axisymmetric:
+        raise CaseError(f"rotor.{rotor.name}.azimuths", "one azimuth position cannot represent this inflow, which "
+                        "varies around the disk at some of the points (oblique flow, body rates or an offset "
+                        "field); leave azimuths out or give 8 or more (got 1)")
     if rotor.azimuths is not None:
         n_az = rotor.azimuths
     else:
-        in_plane = np.hypot(v0[:, 0], v0[:, 1]).max()
-        axisymmetric_rest = choose_azimuth_count(rotor.replace(azimuths=None),
-                                                 FlightState(body_rates=state.body_rates), blade.r, r_eval, fields) == 1
-        n_az = 1 if axisymmetric_rest and in_plane <= 1e-12 * rotor.radius * rpm.min() * np.pi / 30 else DEFAULT_ASYMMETRIC_AZIMUTHS
+        n_az = 1 if axisymmetric else DEFAULT_ASYMMETRIC_AZIMUTHS
     psi = azimuths(n_az)
     ux, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval, hub_velocity=v0)
     omega = rpm * np.pi / 30.0

@@ -294,7 +294,11 @@ def make_plan(case, vary) -> Plan:
         raise CaseError("--vary", f"the sweep has {total} points; at most {MAX_POINTS}")
     for a in axes:
         check_axis(a, axes, data, base_dir, source)
-    batched = base.coaxial is None and base.wing is None and all(batchable(a.path, data) for a in axes)
+    # one azimuth position set by hand is refused by solve where the inflow varies around the disk;
+    # such points are solved one by one so that they are refused the same way, never batched
+    one_azimuth = any(r.azimuths == 1 for r in base.rotors)
+    batched = (base.coaxial is None and base.wing is None and not one_azimuth
+               and all(batchable(a.path, data) for a in axes))
     names = tuple(r.name for r in base.rotors)
     if batched:
         per_point = max(_elements_per_point(r, base, axes) for r in base.rotors)
