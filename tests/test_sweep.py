@@ -475,3 +475,26 @@ def test_one_azimuth_set_by_hand_is_refused_in_oblique_points_of_a_sweep(tmp_pat
     case = load_case(str(path))
     with pytest.raises(CaseError, match="azimuths"):
         solve_batch(case.rotors[0], case.flight, case.environment, inflow_angle=np.radians([0.0, 30.0]))
+
+
+def test_batched_sweep_refuses_supersonic_points_as_solve_does(tmp_path):
+    # solve refuses supersonic tips (exit 2, rotor.NAME.rpm); the batched sweep must give those
+    # points as refused rows with the same reason, never numbers (it once gave numbers at Mach 2.5)
+    import copy
+
+    from coaxprop.errors import CaseError
+
+    data = copy.deepcopy(FEATURE_BASE)
+    path = tmp_path / "case.toml"
+    path.write_text(_toml(data))
+    vary = {"rotor.p.rpm": (6000.0, 40000.0, 3)}
+    assert make_plan(str(path), vary).batched
+    table = coaxprop.sweep(str(path), vary)
+    assert list(table["converged"]) == [True, False, False]
+    for i in (1, 2):
+        data["rotor"][0]["rpm"] = float(table["rotor.p.rpm"][i])
+        path.write_text(_toml(data))
+        with pytest.raises(CaseError) as e:
+            coaxprop.solve_case(str(path))
+        assert table["error"][i] == f"refused: {e.value.key}: {e.value.message}"
+        assert np.isnan(table["p.thrust_N"][i])

@@ -1,12 +1,15 @@
 """Numba-compiled section root find for the analytic polar and table polars (see kernel.py).
 Imported lazily.
 
-The polar travels as one tuple P = (kind, p, coef, n_int, axis, nodes, off0, off1, s, chord_nu,
-inv_a): kind 0 the analytic polar with parameters p; kind 1 table polars (polar_tables.py,
-blade_polars.BoundMergedTables) with cubic coefficients coef (rows, 4, 2) on n_int alpha
-intervals, layer axis (0 none, 1 log Reynolds number, 2 Mach number) with layer values nodes, per
-element the row offsets of its two airfoil stations and the outer one's weight s, chord / nu, and
-1 / speed of sound."""
+The polar travels as (fd, cf, ix), so that every call passes little (one tuple of all the arrays
+made the analytic path 2.7x slower):
+- the analytic polar: fd = its 8 parameters, cf = ix = None (Numba compiles this case apart and
+  prunes the table branch, so the analytic path costs what it did before tables were added);
+- table polars (polar_tables.py, blade_polars.BoundMergedTables): ix = [1, n_int, axis, n_nodes,
+  n_elements, off0 (n_elements), off1 (n_elements)], fd = [1 / speed of sound, nodes (n_nodes),
+  s (n_elements), chord / nu (n_elements)], cf = the cubic coefficients (rows, 4, 2) on n_int alpha
+  intervals; axis 0 none, 1 log Reynolds number, 2 Mach number, with the layers' values nodes; per
+  element the row offsets of its two airfoil stations and the outer one's weight s."""
 import math
 
 import numpy as np
@@ -41,11 +44,11 @@ def polar_cl(alpha, p):
 
 
 @jit
-def table_cl(alpha, W, e, P):
+def table_cl(alpha, W, e, fd, cf, ix):
     """cl of the table polars at alpha [rad] for element e at resultant speed W [m/s]: the cubic in
     alpha on the uniform grid, linear between layers, blended between stations, Prandtl-Glauert for
     a table without Mach data (TablePolar.__call__ and BoundMergedTables.__call__, same operations)."""
-    coef, n_int, axis, nodes = P[2], P[3], P[4], P[5]
+    n_int, axis, nn, ne = ix[1], ix[2], ix[3], ix[4]
     if not math.isfinite(alpha):
         return np.nan
     x = alpha * (n_int / (2.0 * math.pi)) + 0.5 * n_int
@@ -56,26 +59,26 @@ def table_cl(alpha, W, e, P):
     k0 = i
     if axis != 0:
         if axis == 1:
-            v = math.log(max(W * P[9][e], 1e-300))  # log Re; Re = 0 gives the first layer, as log(0) = -inf does
+            v = math.log(max(W * fd[1 + nn + ne + e], 1e-300))  # log Re; Re = 0 gives the first layer, as log(0) = -inf does
         else:
-            v = W * P[10]
+            v = W * fd[0]
         cnt = 0
-        for q in range(nodes.size):
-            if nodes[q] <= v:
+        for q in range(nn):
+            if fd[1 + q] <= v:
                 cnt += 1
-        j = min(max(cnt - 1, 0), nodes.size - 2)
-        lo = nodes[j]
-        u = min(max((v - lo) / (nodes[j + 1] - lo), 0.0), 1.0)
+        j = min(max(cnt - 1, 0), nn - 2)
+        lo = fd[1 + j]
+        u = min(max((v - lo) / (fd[2 + j] - lo), 0.0), 1.0)
         k0 = i + j * n_int
-    o0, o1, s = P[6][e], P[7][e], P[8][e]
+    o0, o1, s = ix[5 + e], ix[5 + ne + e], fd[1 + nn + e]
     layered = axis != 0
-    c0 = _coefficient(coef, k0, n_int, o0, o1, 0, u, s, layered)
-    c1 = _coefficient(coef, k0, n_int, o0, o1, 1, u, s, layered)
-    c2 = _coefficient(coef, k0, n_int, o0, o1, 2, u, s, layered)
-    c3 = _coefficient(coef, k0, n_int, o0, o1, 3, u, s, layered)
+    c0 = _coefficient(cf, k0, n_int, o0, o1, 0, u, s, layered)
+    c1 = _coefficient(cf, k0, n_int, o0, o1, 1, u, s, layered)
+    c2 = _coefficient(cf, k0, n_int, o0, o1, 2, u, s, layered)
+    c3 = _coefficient(cf, k0, n_int, o0, o1, 3, u, s, layered)
     cl = c0 + t * (c1 + t * (c2 + t * c3))
     if axis != 2:
-        mach = min(max(W * P[10], 0.0), 0.7)  # compressibility.MACH_LIMIT
+        mach = min(max(W * fd[0], 0.0), 0.7)  # compressibility.MACH_LIMIT
         cl = cl / math.sqrt(1.0 - mach * mach)
     return cl
 
@@ -91,12 +94,12 @@ def _coefficient(coef, k0, n_int, o0, o1, m, u, s, layered):
     return a + s * (b - a)
 
 
-@jit
-def section_cl(alpha, W, e, P):
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")  # inlined in Numba's IR: as a call it
+def section_cl(alpha, W, e, fd, cf, ix):                                 # cost the analytic path 25 %
     """cl of element e at alpha [rad] and resultant speed W [m/s], for either kind of polar."""
-    if P[0] == 0:
-        return polar_cl(alpha, P[1])
-    return table_cl(alpha, W, e, P)
+    if ix is None:  # the analytic polar: decided when compiling (a NoneType argument), not per call
+        return polar_cl(alpha, fd)
+    return table_cl(alpha, W, e, fd, cf, ix)
 
 
 @jit
@@ -119,11 +122,11 @@ def loss_factor(x):
 
 
 @jit
-def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P):
+def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix):
     sin, cos = math.sin(phi), math.cos(phi)
     W = ux * sin + ut * cos
     w = ut * sin - ux * cos
-    cl = section_cl(pitch - phi, max(W, 1e-300), e, P)
+    cl = section_cl(pitch - phi, max(W, 1e-300), e, fd, cf, ix)
     abs_sin = abs(sin)
     F = loss(k_tip, k_hub, abs_sin)
     wa = w * cos
@@ -140,7 +143,7 @@ def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P):
 
 
 @jit
-def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P, xtol, maxiter):
+def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix, xtol, maxiter):
     if fa == 0.0:
         return a, True
     if fb == 0.0:
@@ -151,7 +154,7 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P, xtol,
     xm = a if abs(fa) < abs(fb) else b
     for _ in range(maxiter):
         xt = a + t * (b - a)
-        ft = resid(xt, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P)
+        ft = resid(xt, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix)
         if (ft > 0.0) == (fa > 0.0):
             cc, fc = a, fa
         else:
@@ -172,7 +175,7 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, P, xtol,
 
 
 @jit
-def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, P, xtol, maxiter, pts):
+def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, fd, cf, ix, xtol, maxiter, pts):
     """Element e's root (bemt.py: brackets, first guess, narrowed bracket, Chandrupatla); gi is
     a warm-start angle or NaN; pts a scratch array of 6."""
     half = 0.5 * math.pi * (1.0 - 1e-9)
@@ -180,12 +183,12 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, P, xt
     k_hub = B * max(ri - Rhub, 0.0) / (2.0 * Rhub) if (hub_loss and Rhub > 0.0) else -1.0
     phi0 = math.atan2(uxi, uti)
     V0 = math.hypot(uxi, uti)
-    cl0 = section_cl(th - phi0, V0, e, P)
+    cl0 = section_cl(th - phi0, V0, e, fd, cf, ix)
     positive = cl0 >= 0.0
     lower = phi0 if positive else phi0 - half
     upper = phi0 + half if positive else phi0
     # first guess: the closed-form BEMT linearised about phi0 (bemt.first_guess)
-    a_slope = max((cl0 - section_cl(th - phi0 - 1e-3, V0, e, P)) / 1e-3, 0.5)
+    a_slope = max((cl0 - section_cl(th - phi0 - 1e-3, V0, e, fd, cf, ix)) / 1e-3, 0.5)
     half_bc = 0.5 * B * ci
     cq = half_bc * cl0
     d = 0.0
@@ -223,7 +226,7 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, P, xt
         fb = -0.5 * B * ci * cl0 * V0
     found = False
     for j in range(m):
-        fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P)
+        fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix)
         if fj >= 0.0:
             b, fb = pts[j], fj
             found = True
@@ -232,16 +235,16 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, P, xt
     if not found:
         b = upper
         if positive:
-            fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P)
+            fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix)
     if a == lower and not positive:
-        fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P)
+        fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix)
     good = (fa <= 0.0 and fb >= 0.0) and math.isfinite(fa) and math.isfinite(fb)
-    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, P, xtol, maxiter)
+    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix, xtol, maxiter)
     return x, conv and good
 
 
 @jit
-def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, P, xtol, maxiter, guess):
+def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, xtol, maxiter, guess):
     """Every element's root, one after another (small problems)."""
     n = r.size
     phi = np.empty(n)
@@ -250,12 +253,12 @@ def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, P, xtol, maxi
     for i in range(n):
         gi = guess[i] if guess.size == n else np.nan
         phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss, hub_loss,
-                                  i, P, xtol, maxiter, pts)
+                                  i, fd, cf, ix, xtol, maxiter, pts)
     return phi, ok
 
 
 @njit(cache=True, nogil=True, parallel=True)
-def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, P, xtol, maxiter, guess):
+def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, xtol, maxiter, guess):
     """Every element's root, spread over the cores in blocks (large problems); the same roots as
     solve, bit for bit (each element's iteration is independent of the others)."""
     n = r.size
@@ -268,5 +271,5 @@ def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, P, x
         for i in range(ib * block, min(n, (ib + 1) * block)):
             gi = guess[i] if guess.size == n else np.nan
             phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss,
-                                      hub_loss, i, P, xtol, maxiter, pts)
+                                      hub_loss, i, fd, cf, ix, xtol, maxiter, pts)
     return phi, ok

@@ -53,13 +53,9 @@ def available() -> bool:
 PARALLEL_ABOVE = 20000  # elements from which the roots are found on all cores
 
 
-def _int_zeros(n):
-    return np.zeros(n, dtype=np.int64)
-
-
 def polar_arguments(polar, chord, viscosity, speed_of_sound):
-    """The polar as the compiled kernel takes it (_numba_kernel's module docstring), or None where
-    the kernel does not evaluate this kind of polar. polar: bound to the flat elements."""
+    """The polar as the compiled kernel takes it, (fd, cf, ix) (_numba_kernel's module docstring),
+    or None where the kernel does not evaluate this kind of polar. polar: bound to the flat elements."""
     from .blade_polars import BoundMergedTables
     from .polar_tables import TablePolar
     from .polars import AnalyticPolar
@@ -68,21 +64,20 @@ def polar_arguments(polar, chord, viscosity, speed_of_sound):
     if type(polar) is AnalyticPolar:
         params = np.array([polar.cl_alpha, polar.alpha0, polar.cl_max, polar.cl_min, polar.cd0, polar.cd1,
                            polar.cd2, polar.cd_max], dtype=float)
-        return (0, params, np.zeros((1, 4, 2)), 1, 0, np.zeros(1), _int_zeros(1), _int_zeros(1), np.zeros(1),
-                np.zeros(1), 0.0)
+        return params, None, None
     if type(polar) is TablePolar:
-        table, off0, off1, s = polar, _int_zeros(n), _int_zeros(n), np.zeros(n)
+        table, coef = polar, polar.coef
+        off0 = off1 = np.zeros(n, dtype=np.int64)
+        s = np.zeros(n)
     elif type(polar) is BoundMergedTables and np.shape(polar.s) == (n,):
-        table = polar.template
-        off0, off1 = (np.ascontiguousarray(o, dtype=np.int64) for o in (polar.offset0, polar.offset1))
-        s = np.ascontiguousarray(polar.s, dtype=float)
+        table, coef, off0, off1, s = polar.template, polar.coef, polar.offset0, polar.offset1, polar.s
     else:
         return None
-    coef = polar.coef if type(polar) is BoundMergedTables else table.coef
+    nodes = np.asarray(table.nodes, dtype=float)
     axis = {"none": 0, "reynolds": 1, "mach": 2}[table.axis]
-    return (1, np.zeros(8), np.ascontiguousarray(coef, dtype=float), int(table.n_int), axis,
-            np.ascontiguousarray(table.nodes, dtype=float), off0, off1, s,
-            np.ascontiguousarray(chord / viscosity, dtype=float), 1.0 / speed_of_sound)
+    ix = np.concatenate([[1, table.n_int, axis, nodes.size, n], off0, off1]).astype(np.int64)
+    fd = np.concatenate([[1.0 / speed_of_sound], nodes, s, chord / viscosity]).astype(float)
+    return fd, np.ascontiguousarray(coef, dtype=float), ix
 
 
 def supports(polar, n) -> bool:
@@ -102,7 +97,7 @@ def solve_roots(r, chord, pitch, ux, ut, blades, radius, hub_radius, tip_loss, h
     to the elements, viscosity [m^2/s] and speed_of_sound [m/s] for a table polar's Reynolds and
     Mach numbers); large problems are spread over the cores (the same roots, bit for bit)."""
     guess = np.empty(0) if phi_guess is None else np.ascontiguousarray(phi_guess, dtype=float)
-    P = polar_arguments(polar, chord, viscosity, speed_of_sound)
+    fd, cf, ix = polar_arguments(polar, chord, viscosity, speed_of_sound)
     fn = _compiled[1] if r.size > PARALLEL_ABOVE else _compiled[0]
     return fn(r, chord, pitch, ux, ut, float(blades), float(radius), float(hub_radius),
-              bool(tip_loss), bool(hub_loss), P, float(xtol), int(maxiter), guess)
+              bool(tip_loss), bool(hub_loss), fd, cf, ix, float(xtol), int(maxiter), guess)

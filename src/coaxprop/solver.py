@@ -154,7 +154,8 @@ class BatchSolution:
     """Totals of many operating points of one rotor (arrays of shape (n_points,)).
 
     rpm, collective [rad], velocity [m/s], inflow_angle [rad]: the operating points;
-    thrust [N], torque [N m], power [W]; converged: every element of the point converged.
+    thrust [N], torque [N m], power [W]; converged: every element of the point converged;
+    section_mach_max: the largest section Mach number W / a of each point.
     """
 
     rotor: Rotor
@@ -168,6 +169,7 @@ class BatchSolution:
     power: np.ndarray
     converged: np.ndarray
     azimuths: int
+    section_mach_max: np.ndarray | None = None  # the largest section Mach number of each point
 
 
 def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
@@ -222,4 +224,4 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
     thrust, torque = np.where(ok, thrust, np.nan), np.where(ok, torque, np.nan)
     return BatchSolution(rotor=rotor, environment=environment, rpm=rpm, collective=collective, velocity=velocity,
                          inflow_angle=angle, thrust=thrust, torque=torque, power=torque * omega,
-                         converged=ok, azimuths=n_az)
+                         converged=ok, azimuths=n_az, section_mach_max=el.mach.max(axis=(-2, -1)))

@@ -415,6 +415,7 @@ def solve_block(plan: Plan, block: int) -> BlockResult:
 
 
 def _solve_batched(plan: Plan, points, values) -> BlockResult:
+    from .api import MACH_REFUSE
     from .flow import FlightState, freestream_in_rotor_axes
     from .solver import solve_batch
 
@@ -425,6 +426,7 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
     angle_deg = by_path.get(("flight", "inflow_angle_deg"))
     angle = None if angle_deg is None else np.radians(angle_deg)
     cols, ok = [], np.ones(n, dtype=bool)
+    refused = {}  # point index in the block -> the refusal
     total_t, total_p = np.zeros(n), np.zeros(n)
     st = case.flight
     V = np.broadcast_to(st.velocity if velocity is None else velocity, (n,))
@@ -443,10 +445,40 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
         cols += rotor_metrics(thrust, torque, power, rpm_b, v0, rotor.radius, case.environment.density)
         ok &= np.broadcast_to(b.converged, (n,))
         total_t, total_p = total_t + thrust, total_p + power
+        mach = _tip_mach(rotor, st, v0, rpm_b, case.environment)
+        for j in np.flatnonzero(mach > MACH_REFUSE):  # refused as solve refuses them, never numbers
+            refused.setdefault(int(j), _supersonic_message(rotor, rpm_b[j], mach[j], case.environment))
+        section = np.broadcast_to(b.section_mach_max, (n,))
+        for j in np.flatnonzero(section > MACH_REFUSE):  # supersonic after induction (api.validity_warnings)
+            refused.setdefault(int(j), _supersonic_message(rotor, rpm_b[j], section[j], case.environment,
+                                                           "the blade sections' resultant speed"))
     numbers = np.column_stack(cols + [total_t, total_p])
+    for j in refused:
+        ok[j] = False
     numbers[~ok] = np.nan
-    errors = ["" if c else "not converged: a blade element's root was not found to tolerance" for c in ok]
+    errors = [refused.get(j, "" if c else "not converged: a blade element's root was not found to tolerance")
+              for j, c in enumerate(ok)]
     return BlockResult(points, numbers, ok, errors)
+
+
+def _tip_mach(rotor, state, v0, rpm, environment) -> np.ndarray:
+    """api.arriving_tip_mach of every point (uniform freestreams v0 (n, 3), rotor axes; rpm (n,))."""
+    from .flow import element_inflow
+    from .solver import azimuths
+
+    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, np.array([rotor.radius]), azimuths(36),
+                                hub_velocity=v0)
+    tip = (np.asarray(rpm, dtype=float) * (np.pi / 30.0) * rotor.radius)[:, None, None]
+    return np.hypot(uz, tip + uth).max(axis=(-2, -1)) / environment.speed_of_sound
+
+
+def _supersonic_message(rotor, rpm, mach, environment, what="the tip speed with the flight speed") -> str:
+    """The refusal solve gives for this point's supersonic sections (api.refuse_supersonic_tips,
+    api.validity_warnings)."""
+    from .api import _supersonic
+
+    e = _supersonic(rotor.name, float(rpm), float(mach), what, environment)
+    return f"refused: {e.key}: {e.message}"
 
 
 def _solve_points(plan: Plan, points, values) -> BlockResult:
