@@ -24,12 +24,18 @@ VORTEX_RING_DESCENT = (0.25, 2.0)  # axial descent rates, in hover induced veloc
 VORTEX_RING_IN_PLANE = 1.0  # in-plane speed [v_h] above which the ring is blown away (Wolkovitch's boundary)
 
 
-def arriving_tip_mach(rotor: Rotor, state: FlightState, environment: Environment) -> float:
+def arriving_tip_mach(rotor: Rotor, state: FlightState, environment: Environment, hub_velocity=None, rpm=None):
     """The largest Mach number of the air arriving at the blade tip, before any induction:
-    |(U_z, Omega R + U_theta)| / a over a revolution (freestream, wind, gusts, body rates)."""
+    |(U_z, Omega R + U_theta)| / a over a revolution (freestream, wind, gusts, body rates).
+    For many operating points at once (solver.solve_batch): hub_velocity (n, 3), their uniform
+    freestreams in rotor axes, and rpm (n,) [1/min] give an array (n,)."""
     psi = azimuths(36)
-    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, np.array([rotor.radius]), psi)
-    return float(np.hypot(uz, rotor.omega * rotor.radius + uth).max() / environment.speed_of_sound)
+    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, np.array([rotor.radius]), psi,
+                                hub_velocity=hub_velocity)
+    if hub_velocity is None:
+        return float(np.hypot(uz, rotor.omega * rotor.radius + uth).max() / environment.speed_of_sound)
+    tip = (np.asarray(rpm, dtype=float) * (np.pi / 30.0) * rotor.radius)[:, None, None]
+    return np.hypot(uz, tip + uth).max(axis=(-2, -1)) / environment.speed_of_sound
 
 
 def _supersonic(name: str, rpm: float, mach: float, what: str, environment: Environment) -> CaseError:

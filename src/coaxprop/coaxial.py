@@ -373,13 +373,12 @@ def solve_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, state: Fl
         if trim.active and trim.jacobian is None:
             trim.initialise(upper, lower, su, sl, up_fields, low_fields, state, environment)
         _record(history, con, up_field, su, sl, upper, lower)
-        coupled = (not con.provisional and r_c is not None and abs(con.r_c_R - r_c) < options.tolerance
-                   and abs(U_new - U_lz0) < options.tolerance * tip_speed)
+        steady = r_c is not None and abs(U_new - U_lz0) < options.tolerance * tip_speed
+        coupled = not con.provisional and steady and abs(con.r_c_R - r_c) < options.tolerance
         g = trim.residuals(su, sl) if trim.active else np.zeros(0)
         trimmed = not trim.active or bool(np.all(np.abs(g) <= 1e-9 * trim.scale(su, sl)))
         thrustless += con.provisional
-        settled = trimmed and r_c is not None and abs(U_new - U_lz0) < options.tolerance * tip_speed
-        if con.provisional and (settled or thrustless >= THRUSTLESS_ITERATIONS):
+        if con.provisional and ((trimmed and steady) or thrustless >= THRUSTLESS_ITERATIONS):
             # the trim settled, or keeps running, where the upper rotor has no thrust: a state the
             # prescribed wake cannot represent, refused (CaseError) rather than iterated to the limit
             wake_contraction(su, options)

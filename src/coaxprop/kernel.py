@@ -53,23 +53,36 @@ def available() -> bool:
 PARALLEL_ABOVE = 20000  # elements from which the roots are found on all cores
 
 
-def polar_arguments(polar, chord, viscosity, speed_of_sound):
-    """The polar as the compiled kernel takes it, (fd, cf, ix) (_numba_kernel's module docstring),
-    or None where the kernel does not evaluate this kind of polar. polar: bound to the flat elements."""
+def _kind(polar, n):
+    """'analytic', 'table' or 'merged' (stations on one grid, bound to n flat elements): the polars
+    the compiled kernel evaluates; None for any other."""
     from .blade_polars import BoundMergedTables
     from .polar_tables import TablePolar
     from .polars import AnalyticPolar
 
-    n = chord.size
     if type(polar) is AnalyticPolar:
+        return "analytic"
+    if type(polar) is TablePolar:
+        return "table"
+    if type(polar) is BoundMergedTables and np.shape(polar.s) == (n,):
+        return "merged"
+    return None
+
+
+def polar_arguments(polar, chord, viscosity, speed_of_sound):
+    """The polar as the compiled kernel takes it, (fd, cf, ix) (_numba_kernel's module docstring),
+    or None where the kernel does not evaluate this kind of polar. polar: bound to the flat elements."""
+    n = chord.size
+    kind = _kind(polar, n)
+    if kind == "analytic":
         params = np.array([polar.cl_alpha, polar.alpha0, polar.cl_max, polar.cl_min, polar.cd0, polar.cd1,
                            polar.cd2, polar.cd_max], dtype=float)
         return params, None, None
-    if type(polar) is TablePolar:
+    if kind == "table":
         table, coef = polar, polar.coef
         off0 = off1 = np.zeros(n, dtype=np.int64)
         s = np.zeros(n)
-    elif type(polar) is BoundMergedTables and np.shape(polar.s) == (n,):
+    elif kind == "merged":
         table, coef, off0, off1, s = polar.template, polar.coef, polar.offset0, polar.offset1, polar.s
     else:
         return None
@@ -82,13 +95,7 @@ def polar_arguments(polar, chord, viscosity, speed_of_sound):
 
 def supports(polar, n) -> bool:
     """Whether the compiled kernel evaluates this polar (bound to n flat elements) and is available."""
-    from .blade_polars import BoundMergedTables
-    from .polar_tables import TablePolar
-    from .polars import AnalyticPolar
-
-    kinds = type(polar) in (AnalyticPolar, TablePolar) or (type(polar) is BoundMergedTables
-                                                           and np.shape(polar.s) == (n,))
-    return kinds and available()
+    return _kind(polar, n) is not None and available()
 
 
 def solve_roots(r, chord, pitch, ux, ut, blades, radius, hub_radius, tip_loss, hub_loss, polar, xtol,

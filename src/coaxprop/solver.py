@@ -116,6 +116,13 @@ def integrate(blade: Blade, psi, dT, dQ, rotation_sign: int):
     return thrust, torque, np.array([fx, fy]), np.array([mx, my])
 
 
+def one_azimuth_refused(rotor: Rotor, where: str = "") -> CaseError:
+    """The refusal of azimuths = 1 set by hand where the inflow varies around the disk."""
+    return CaseError(f"rotor.{rotor.name}.azimuths", f"one azimuth position cannot represent this inflow, which "
+                     f"varies around the disk{where} (oblique flow, body rates or an offset field); leave "
+                     f"azimuths out or give 8 or more (got 1)")
+
+
 def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
           fields: Sequence[InflowField] = (), xtol: float = 1e-12,
           guess: RotorSolution | None = None) -> RotorSolution:
@@ -128,9 +135,7 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
     n_az = choose_azimuth_count(rotor, state, blade.r, r_eval, fields)
     if n_az == 1 and rotor.azimuths == 1 and choose_azimuth_count(rotor.replace(azimuths=None), state, blade.r,
                                                                    r_eval, fields) != 1:
-        raise CaseError(f"rotor.{rotor.name}.azimuths", "one azimuth position cannot represent this inflow, which "
-                        "varies around the disk (oblique flow, body rates or an offset field); leave azimuths "
-                        "out or give 8 or more (got 1)")
+        raise one_azimuth_refused(rotor)
     psi = azimuths(n_az)
     ux, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval)
     ut = rotor.omega * blade.r[None, :] + uth
@@ -155,7 +160,8 @@ class BatchSolution:
 
     rpm, collective [rad], velocity [m/s], inflow_angle [rad]: the operating points;
     thrust [N], torque [N m], power [W]; converged: every element of the point converged;
-    section_mach_max: the largest section Mach number W / a of each point.
+    section_mach_max: the largest section Mach number W / a of each point; freestream: the
+    uniform freestream of each point in rotor axes [m/s].
     """
 
     rotor: Rotor
@@ -170,6 +176,7 @@ class BatchSolution:
     converged: np.ndarray
     azimuths: int
     section_mach_max: np.ndarray | None = None  # the largest section Mach number of each point
+    freestream: np.ndarray | None = None  # (n_points, 3) uniform freestream of each point, rotor axes [m/s]
 
 
 def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
@@ -199,9 +206,7 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
                                              FlightState(body_rates=state.body_rates), blade.r, r_eval, fields) == 1
     axisymmetric = axisymmetric_rest and in_plane <= 1e-12 * rotor.radius * rpm.min() * np.pi / 30
     if rotor.azimuths == 1 and not axisymmetric:
-        raise CaseError(f"rotor.{rotor.name}.azimuths", "one azimuth position cannot represent this inflow, which "
-                        "varies around the disk at some of the points (oblique flow, body rates or an offset "
-                        "field); leave azimuths out or give 8 or more (got 1)")
+        raise one_azimuth_refused(rotor, " at some of the points")
     if rotor.azimuths is not None:
         n_az = rotor.azimuths
     else:
@@ -224,4 +229,4 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
     thrust, torque = np.where(ok, thrust, np.nan), np.where(ok, torque, np.nan)
     return BatchSolution(rotor=rotor, environment=environment, rpm=rpm, collective=collective, velocity=velocity,
                          inflow_angle=angle, thrust=thrust, torque=torque, power=torque * omega,
-                         converged=ok, azimuths=n_az, section_mach_max=el.mach.max(axis=(-2, -1)))
+                         converged=ok, azimuths=n_az, section_mach_max=el.mach.max(axis=(-2, -1)), freestream=v0)

@@ -415,8 +415,7 @@ def solve_block(plan: Plan, block: int) -> BlockResult:
 
 
 def _solve_batched(plan: Plan, points, values) -> BlockResult:
-    from .api import MACH_REFUSE
-    from .flow import FlightState, freestream_in_rotor_axes
+    from .api import MACH_REFUSE, arriving_tip_mach
     from .solver import solve_batch
 
     case = _base_case(plan)
@@ -429,8 +428,6 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
     refused = {}  # point index in the block -> the refusal
     total_t, total_p = np.zeros(n), np.zeros(n)
     st = case.flight
-    V = np.broadcast_to(st.velocity if velocity is None else velocity, (n,))
-    A = np.broadcast_to(st.inflow_angle if angle is None else angle, (n,))
     for i, rotor in enumerate(case.rotors):
         rpm = by_path.get(("rotor", i, "rpm"))
         coll_deg = by_path.get(("rotor", i, "collective_deg"))
@@ -438,14 +435,11 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
                   collective=None if coll_deg is None else np.radians(coll_deg))
         b = solve_batch(rotor, st, case.environment, **{k: v for k, v in kw.items() if v is not None})
         thrust, torque, power, rpm_b = (np.broadcast_to(x, (n,)) for x in (b.thrust, b.torque, b.power, b.rpm))
-        # the uniform freestream of each point, as solve_batch builds it
-        rest = freestream_in_rotor_axes(FlightState(wind=st.wind, gust=st.gust, vehicle_velocity=st.vehicle_velocity,
-                                                    body_rates=st.body_rates), rotor.mount)
-        v0 = rest + V[:, None] * np.stack([np.sin(A), np.zeros_like(A), np.cos(A)], axis=1)
+        v0 = np.broadcast_to(b.freestream, (n, 3))  # the uniform freestream of each point
         cols += rotor_metrics(thrust, torque, power, rpm_b, v0, rotor.radius, case.environment.density)
         ok &= np.broadcast_to(b.converged, (n,))
         total_t, total_p = total_t + thrust, total_p + power
-        mach = _tip_mach(rotor, st, v0, rpm_b, case.environment)
+        mach = arriving_tip_mach(rotor, st, case.environment, hub_velocity=v0, rpm=rpm_b)
         for j in np.flatnonzero(mach > MACH_REFUSE):  # refused as solve refuses them, never numbers
             refused.setdefault(int(j), _supersonic_message(rotor, rpm_b[j], mach[j], case.environment))
         section = np.broadcast_to(b.section_mach_max, (n,))
@@ -459,17 +453,6 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
     errors = [refused.get(j, "" if c else "not converged: a blade element's root was not found to tolerance")
               for j, c in enumerate(ok)]
     return BlockResult(points, numbers, ok, errors)
-
-
-def _tip_mach(rotor, state, v0, rpm, environment) -> np.ndarray:
-    """api.arriving_tip_mach of every point (uniform freestreams v0 (n, 3), rotor axes; rpm (n,))."""
-    from .flow import element_inflow
-    from .solver import azimuths
-
-    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, np.array([rotor.radius]), azimuths(36),
-                                hub_velocity=v0)
-    tip = (np.asarray(rpm, dtype=float) * (np.pi / 30.0) * rotor.radius)[:, None, None]
-    return np.hypot(uz, tip + uth).max(axis=(-2, -1)) / environment.speed_of_sound
 
 
 def _supersonic_message(rotor, rpm, mach, environment, what="the tip speed with the flight speed") -> str:
