@@ -85,7 +85,7 @@ def test_columns_are_exactly_the_contracts(single, tmp_path):
     contract = (["flight.velocity_m_s", "rotor.rotor1.collective_deg", "flight.inflow_angle_deg", "converged"]
                 + [f"rotor1.{c}" for c in CONTRACT_ROTOR] + ["total.thrust_N", "total.power_W"])
     assert header[:len(contract)] == contract
-    assert header[len(contract):] == ["point", "error"]  # extensions, after the contract's columns
+    assert header[len(contract):] == ["point", "error", "warnings"]  # extensions, after the contract's columns
     rows = out.read_text().splitlines()[1:]
     assert len(rows) == 7 * 9 * 2 and all(r.split(",")[3] == "1" for r in rows)
 
@@ -236,7 +236,7 @@ def test_killed_sweep_resumes_to_the_same_csv(single, tmp_path):
     assert r.returncode == 0, r.stderr
     assert f"{rows} already in" in r.stderr
     assert out.read_bytes() == straight.read_bytes()
-    assert [int(l.split(",")[-2]) for l in out.read_text().splitlines()[1:]] == list(range(600))
+    assert [int(l.split(",")[-3]) for l in out.read_text().splitlines()[1:]] == list(range(600))
 
 
 @pytest.mark.parametrize("cut", [0.0, 0.003, 0.37, 0.5, 0.999])
@@ -498,3 +498,42 @@ def test_batched_sweep_refuses_supersonic_points_as_solve_does(tmp_path):
             coaxprop.solve_case(str(path))
         assert table["error"][i] == f"refused: {e.value.key}: {e.value.message}"
         assert np.isnan(table["p.thrust_N"][i])
+
+
+def test_sweep_rows_carry_the_validity_warnings_solve_gives(tmp_path):
+    # a sweep row says where the point is outside the model's validity, in solve's own words: here
+    # axial descent through the vortex-ring state, tip Mach above 0.8 with the analytic polar, and
+    # (second airfoil, a CSV table) Reynolds numbers outside the polar's data; batched path
+    import copy
+
+    data = copy.deepcopy(FEATURE_BASE)
+    data["flight"] = {"velocity_m_s": 0.0, "inflow_angle_deg": 180.0}
+    path = tmp_path / "case.toml"
+    a = np.radians(np.arange(-12.0, 14.01, 1.0))
+    (tmp_path / "polar.csv").write_text("alpha_deg,cl,cd,Re\n" + "".join(
+        f"{math.degrees(x):.1f},{5.9 * (x + 0.04):.6f},{0.011 + 0.7 * x * x:.6f},{re:g}\n"
+        for re in (2e5, 3e5) for x in a))
+    vary = {"flight.velocity_m_s": (0.0, 16.0, 5), "rotor.p.rpm": (6000.0, 14000.0, 3)}
+    seen = set()
+    for airfoil in (data["rotor"][0]["airfoil"], "polar.csv"):
+        data["rotor"][0]["airfoil"] = airfoil
+        path.write_text(_toml(data))
+        assert make_plan(str(path), vary).batched
+        table = coaxprop.sweep(str(path), vary)
+        for i in range(table["point"].size):
+            data["flight"]["velocity_m_s"] = float(table["flight.velocity_m_s"][i])
+            data["rotor"][0]["rpm"] = float(table["rotor.p.rpm"][i])
+            path.write_text(_toml(data))
+            said = coaxprop.solve_case(str(path))["warnings"]
+            assert table["warnings"][i] == " | ".join(said), (airfoil, i)
+            seen |= {k for k in ("vortex-ring state", "Mach", "Reynolds", "turbulent-wake") if k in table["warnings"][i]}
+    assert seen == {"vortex-ring state", "Mach", "Reynolds", "turbulent-wake"}
+
+
+def test_per_point_sweep_rows_carry_the_coaxial_warnings(coaxial, tmp_path):
+    # the per-point path (a coaxial pair) writes solve's warnings too: spacing below 0.1 R
+    out = tmp_path / "out.csv"
+    assert main(["sweep", coaxial, "--vary", "coaxial.spacing_m=0.2:0.7:2", "--out", str(out), "--quiet"]) == 0
+    table = read_table(str(out))
+    assert "below the range the wake model was built for" in table["warnings"][0]  # 0.2 m = 0.05 R
+    assert "below the range" not in table["warnings"][1]  # 0.7 m = 0.18 R

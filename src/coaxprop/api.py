@@ -14,15 +14,9 @@ from .coaxial import CoaxialOptions, CoaxialSolution, solve_coaxial
 from .compressibility import MACH_LIMIT
 from .results import case_result, check_finite
 from .rotor import Rotor
-from .solver import RotorSolution, azimuths, solve
-
-TURBULENT_WAKE_WARNING = 0.05  # share of elements in the empirical band that earns a warning
-MACH_WARNING = 0.8  # section Mach number above which the analytic polar (no compressibility) is doubtful
-MACH_REFUSE = 1.0  # section Mach number above which a blade section is supersonic: refused
-VORTEX_RING_DESCENT = (0.25, 2.0)  # axial descent rates, in hover induced velocities v_h, of the vortex-ring
-                                  # state (Johnson, Helicopter Theory, sec. 4.2; Wolkovitch 1972)
-VORTEX_RING_IN_PLANE = 1.0  # in-plane speed [v_h] above which the ring is blown away (Wolkovitch's boundary)
-
+from .solver import azimuths, solve
+from .validity import (MACH_REFUSE, MACH_WARNING, TURBULENT_WAKE_WARNING, VORTEX_RING_DESCENT,  # noqa: F401
+                       VORTEX_RING_IN_PLANE, supersonic_error, validity_warnings)
 
 def arriving_tip_mach(rotor: Rotor, state: FlightState, environment: Environment, hub_velocity=None, rpm=None):
     """The largest Mach number of the air arriving at the blade tip, before any induction:
@@ -38,85 +32,11 @@ def arriving_tip_mach(rotor: Rotor, state: FlightState, environment: Environment
     return np.hypot(uz, tip + uth).max(axis=(-2, -1)) / environment.speed_of_sound
 
 
-def _supersonic(name: str, rpm: float, mach: float, what: str, environment: Environment) -> CaseError:
-    return CaseError(f"rotor.{name}.rpm", f"{what} reaches Mach {mach:.3g} (speed of sound "
-                     f"{environment.speed_of_sound:g} m/s): supersonic blade sections, where blade element "
-                     f"theory with an incompressible polar does not apply (limit Mach {MACH_REFUSE:g}); "
-                     f"lower the rpm or the airspeed (got {rpm:g})")
-
-
 def refuse_supersonic_tips(rotor: Rotor, state: FlightState, environment: Environment) -> None:
     """CaseError naming rotor.NAME.rpm where the arriving flow at the tip is supersonic."""
     m = arriving_tip_mach(rotor, state, environment)
     if m > MACH_REFUSE:
-        raise _supersonic(rotor.name, rotor.rpm, m, "the tip speed with the flight speed", environment)
-
-
-def _polar_range(polar, name: str):
-    """A polar's declared validity range (reynolds_range or mach_range: (low, high) or a callable
-    returning it), or None where it declares none (the analytic polar: no Reynolds or Mach data)."""
-    rng = getattr(polar, name, None)
-    if callable(rng):
-        rng = rng()
-    if rng is None:
-        return None
-    lo, hi = (float(x) for x in rng)
-    return lo, hi
-
-
-def vortex_ring_warning(s: RotorSolution) -> str | None:
-    """The rotor descends along its axis at 0.25-2 hover induced velocities v_h = sqrt(T / (2 rho A))
-    with little in-plane flow: the vortex-ring state, whose unsteady recirculating wake no steady
-    momentum model represents (the band elements use Buhl's empirical curve)."""
-    if not s.thrust > 0.0:
-        return None
-    area = np.pi * s.rotor.radius ** 2
-    v_h = math.sqrt(s.thrust / (2.0 * s.environment.density * area))
-    descent = -float(s.freestream[2]) / v_h
-    in_plane = float(np.hypot(s.freestream[0], s.freestream[1])) / v_h
-    lo, hi = VORTEX_RING_DESCENT
-    if lo <= descent <= hi and in_plane < VORTEX_RING_IN_PLANE:
-        return (f"rotor {s.rotor.name}: axial descent at {descent:.2f} v_h (v_h = {v_h:.3g} m/s, in-plane "
-                f"{in_plane:.2f} v_h) is the vortex-ring state: the wake recirculates and the real thrust "
-                f"fluctuates; the steady result here is an empirical mean (Buhl), outside the model's validity")
-    return None
-
-
-def validity_warnings(s: RotorSolution) -> list[str]:
-    """Where the model is stretched, said plainly; where it does not apply at all (supersonic
-    sections), CaseError naming rotor.NAME.rpm."""
-    out = []
-    name = s.rotor.name
-    el = s.elements
-    share = s.turbulent_wake_fraction
-    if share > TURBULENT_WAKE_WARNING:
-        out.append(f"rotor {name}: {100 * share:.0f} % of the blade elements are in the turbulent-wake "
-                   f"or vortex-ring state, where momentum theory fails; their loads come from Buhl's "
-                   f"empirical curve and are outside the model's validity")
-    ring = vortex_ring_warning(s)
-    if ring:
-        out.append(ring)
-    mach = float(np.max(el.mach))
-    if mach > MACH_REFUSE:
-        raise _supersonic(name, s.rotor.rpm, mach, "the blade sections' resultant speed", s.environment)
-    mach_range = _polar_range(s.rotor.polar, "mach_range")
-    if mach_range is not None:
-        if mach > mach_range[1]:
-            out.append(f"rotor {name}: section Mach number reaches {mach:.2f}, above the polar's range "
-                       f"(up to {mach_range[1]:.3g})")
-    elif mach > MACH_WARNING:
-        out.append(f"rotor {name}: section Mach number reaches {mach:.2f}; the analytic polar has "
-                   f"no compressibility correction (trusted to Mach {MACH_WARNING:g})")
-    re_range = _polar_range(s.rotor.polar, "reynolds_range")
-    if re_range is not None:
-        re = np.asarray(el.reynolds)
-        lo, hi = re_range
-        outside = (re < lo) | (re > hi)
-        if np.any(outside):
-            out.append(f"rotor {name}: section Reynolds numbers {float(re.min()):.3g}-{float(re.max()):.3g} "
-                       f"leave the polar's data ({lo:.3g}-{hi:.3g}) at {100 * float(np.mean(outside)):.0f} % "
-                       f"of the blade elements; the polar is extrapolated there")
-    return out
+        raise supersonic_error(rotor.name, rotor.rpm, m, "the tip speed with the flight speed", environment)
 
 
 def coaxial_options(case: Case, upper: Rotor) -> CoaxialOptions:

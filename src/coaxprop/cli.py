@@ -100,8 +100,10 @@ def cmd_sweep(args) -> int:
     stats = run_to_file(plan, args.out, dask=args.dask, chunk=args.chunk, progress=not args.quiet)
     if not args.quiet:
         failed = f"; {stats.failed} not converged or refused (converged = 0, see the error column)" if stats.failed else ""
+        warned = (f"; {stats.warned} outside the model's validity (see the warnings column)"
+                  if stats.warned else "")
         print(f"coaxprop sweep: {stats.n_points} points, {stats.computed} computed now, "
-              f"{stats.resumed} already in {args.out}{failed}", file=sys.stderr)
+              f"{stats.resumed} already in {args.out}{failed}{warned}", file=sys.stderr)
     return 0
 
 

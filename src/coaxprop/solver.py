@@ -17,6 +17,7 @@ from .bemt import Sections, SectionSolution, require_converged, solve_sections
 from .flow import Environment, FlightState, InflowField, element_inflow, freestream_in_rotor_axes, jump_radii
 from .geometry import Blade, trapezoid_weights, with_sections
 from .rotor import Rotor
+from .validity import point_states
 
 DEFAULT_ASYMMETRIC_AZIMUTHS = 36
 _JUMP_OFFSET = 1e-9  # fields are evaluated this fraction of R inside / outside a jump radius
@@ -177,6 +178,7 @@ class BatchSolution:
     azimuths: int
     section_mach_max: np.ndarray | None = None  # the largest section Mach number of each point
     freestream: np.ndarray | None = None  # (n_points, 3) uniform freestream of each point, rotor axes [m/s]
+    states: dict | None = None  # validity.PointState fields of every point (arrays), for its warnings
 
 
 def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
@@ -229,4 +231,5 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
     thrust, torque = np.where(ok, thrust, np.nan), np.where(ok, torque, np.nan)
     return BatchSolution(rotor=rotor, environment=environment, rpm=rpm, collective=collective, velocity=velocity,
                          inflow_angle=angle, thrust=thrust, torque=torque, power=torque * omega,
-                         converged=ok, azimuths=n_az, section_mach_max=el.mach.max(axis=(-2, -1)), freestream=v0)
+                         converged=ok, azimuths=n_az, section_mach_max=el.mach.max(axis=(-2, -1)), freestream=v0,
+                         states=point_states(rotor.polar, thrust, v0, el))

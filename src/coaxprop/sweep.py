@@ -209,11 +209,11 @@ class Plan:
 
 
 def sweep_columns(keys, rotor_names) -> list:
-    """The CSV columns (CONTRACT.md), then `point` (the point index) and `error`."""
+    """The CSV columns (CONTRACT.md), then `point` (the point index), `error` and `warnings`."""
     cols = list(keys) + ["converged"]
     for name in rotor_names:
         cols += [f"{name}.{c}" for c in ROTOR_COLUMNS]
-    return cols + list(TOTAL_COLUMNS) + ["point", "error"]
+    return cols + list(TOTAL_COLUMNS) + ["point", "error", "warnings"]
 
 
 def read_case_data(case) -> tuple[dict, str, str]:
@@ -365,12 +365,14 @@ def _elements_per_point(rotor, case, axes) -> int:
 
 @dataclass
 class BlockResult:
-    """Solved points: indices, numbers (n, 9 per rotor + 2 totals; NaN where empty), converged, errors."""
+    """Solved points: indices, numbers (n, 9 per rotor + 2 totals; NaN where empty), converged, errors,
+    and the validity warnings of each point (str, joined by WARNING_SEPARATOR; empty where none)."""
 
     points: np.ndarray
     numbers: np.ndarray
     converged: np.ndarray
     errors: list
+    warnings: list
 
 
 _CASES: dict = {}
@@ -414,6 +416,34 @@ def solve_block(plan: Plan, block: int) -> BlockResult:
     return _solve_points(plan, points, values)
 
 
+WARNING_SEPARATOR = " | "  # between the warnings of one point in the `warnings` cell
+
+
+def _batch_warnings(rotor, environment, b, warnings: list) -> None:
+    """Append each point's validity warnings (the words solve uses, validity.rotor_warnings) to the
+    lists warnings[j]; only the points where a rule may fire are worded one by one. Supersonic
+    points are refused, not warned (_solve_batched)."""
+    from .validity import (MACH_REFUSE, TURBULENT_WAKE_WARNING, VORTEX_RING_DESCENT, PointState,
+                           mach_warning_limit, rotor_warnings)
+
+    n = len(warnings)
+    st = {k: np.broadcast_to(v, (n,) + np.shape(v)[1:]) for k, v in b.states.items()}
+    v0 = st["freestream"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_h = np.sqrt(st["thrust"] / (2.0 * environment.density * np.pi * rotor.radius ** 2))
+        descent = -v0[:, 2] / v_h
+    lo, hi = VORTEX_RING_DESCENT
+    mach = st["mach_max"]
+    candidate = ((st["turbulent_share"] > TURBULENT_WAKE_WARNING) | (st["reynolds_outside"] > 0.0)
+                 | (mach > mach_warning_limit(rotor.polar)) | ((descent >= lo) & (descent <= hi)))
+    for j in np.flatnonzero(candidate & np.isfinite(st["thrust"]) & (mach <= MACH_REFUSE)):
+        p = PointState(thrust=float(st["thrust"][j]), freestream=tuple(float(x) for x in v0[j]),
+                       turbulent_share=float(st["turbulent_share"][j]), mach_max=float(mach[j]),
+                       reynolds_min=float(st["reynolds_min"][j]), reynolds_max=float(st["reynolds_max"][j]),
+                       reynolds_outside=float(st["reynolds_outside"][j]))
+        warnings[j] += rotor_warnings(rotor, environment, p)
+
+
 def _solve_batched(plan: Plan, points, values) -> BlockResult:
     from .api import MACH_REFUSE, arriving_tip_mach
     from .solver import solve_batch
@@ -426,6 +456,7 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
     angle = None if angle_deg is None else np.radians(angle_deg)
     cols, ok = [], np.ones(n, dtype=bool)
     refused = {}  # point index in the block -> the refusal
+    warnings = [[] for _ in range(n)]
     total_t, total_p = np.zeros(n), np.zeros(n)
     st = case.flight
     for i, rotor in enumerate(case.rotors):
@@ -438,12 +469,13 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
         v0 = np.broadcast_to(b.freestream, (n, 3))  # the uniform freestream of each point
         cols += rotor_metrics(thrust, torque, power, rpm_b, v0, rotor.radius, case.environment.density)
         ok &= np.broadcast_to(b.converged, (n,))
+        _batch_warnings(rotor, case.environment, b, warnings)
         total_t, total_p = total_t + thrust, total_p + power
         mach = arriving_tip_mach(rotor, st, case.environment, hub_velocity=v0, rpm=rpm_b)
         for j in np.flatnonzero(mach > MACH_REFUSE):  # refused as solve refuses them, never numbers
             refused.setdefault(int(j), _supersonic_message(rotor, rpm_b[j], mach[j], case.environment))
         section = np.broadcast_to(b.section_mach_max, (n,))
-        for j in np.flatnonzero(section > MACH_REFUSE):  # supersonic after induction (api.validity_warnings)
+        for j in np.flatnonzero(section > MACH_REFUSE):  # supersonic after induction (validity.rotor_warnings)
             refused.setdefault(int(j), _supersonic_message(rotor, rpm_b[j], section[j], case.environment,
                                                            "the blade sections' resultant speed"))
     numbers = np.column_stack(cols + [total_t, total_p])
@@ -452,15 +484,16 @@ def _solve_batched(plan: Plan, points, values) -> BlockResult:
     numbers[~ok] = np.nan
     errors = [refused.get(j, "" if c else "not converged: a blade element's root was not found to tolerance")
               for j, c in enumerate(ok)]
-    return BlockResult(points, numbers, ok, errors)
+    return BlockResult(points, numbers, ok, errors, [WARNING_SEPARATOR.join(w) if c else ""
+                                                     for w, c in zip(warnings, ok)])
 
 
 def _supersonic_message(rotor, rpm, mach, environment, what="the tip speed with the flight speed") -> str:
     """The refusal solve gives for this point's supersonic sections (api.refuse_supersonic_tips,
-    api.validity_warnings)."""
-    from .api import _supersonic
+    validity.rotor_warnings)."""
+    from .validity import supersonic_error
 
-    e = _supersonic(rotor.name, float(rpm), float(mach), what, environment)
+    e = supersonic_error(rotor.name, float(rpm), float(mach), what, environment)
     return f"refused: {e.key}: {e.message}"
 
 
@@ -471,17 +504,18 @@ def _solve_points(plan: Plan, points, values) -> BlockResult:
     width = 9 * len(plan.rotor_names) + 2
     numbers = np.full((points.size, width), np.nan)
     ok = np.zeros(points.size, dtype=bool)
-    errors = []
+    errors, warnings = [], [""] * points.size
     for j in range(points.size):
         data = point_data(plan.data, plan.axes, [v[j] for v in values])
         try:
             case = parse_case(data, base_dir=plan.base_dir, source=plan.source)
             if case.wing is not None:  # the wingtip propeller in the wing's tip vortex
-                from .wingtip_result import solve_wingtip_rotors
+                from .wingtip_result import wingtip_warnings, solve_wingtip_rotors
 
-                solutions, _ = solve_wingtip_rotors(case)
+                solutions, ws = solve_wingtip_rotors(case)
+                said = wingtip_warnings(solutions, ws)
             else:
-                solutions, _, _ = solve_case_objects(case)
+                solutions, _, said = solve_case_objects(case)
         except CaseError as e:
             errors.append(f"refused: {e.key}: {e.message}")
             continue
@@ -491,6 +525,7 @@ def _solve_points(plan: Plan, points, values) -> BlockResult:
         except Exception as e:  # a bug must not end a long sweep; the row says what happened
             errors.append(f"internal error: {type(e).__name__}: {e}")
             continue
+        warnings[j] = WARNING_SEPARATOR.join(said)
         row = []
         for s in solutions:
             a = lambda x: np.array([float(x)])
@@ -501,7 +536,7 @@ def _solve_points(plan: Plan, points, values) -> BlockResult:
         numbers[j] = row
         ok[j] = True
         errors.append("")
-    return BlockResult(points, numbers, ok, errors)
+    return BlockResult(points, numbers, ok, errors, warnings)
 
 
 _MALLOC_TUNED = False
@@ -538,7 +573,8 @@ def solve_blocks(plan: Plan, blocks) -> BlockResult:
     if len(parts) == 1:
         return parts[0]
     return BlockResult(np.concatenate([p.points for p in parts]), np.concatenate([p.numbers for p in parts]),
-                       np.concatenate([p.converged for p in parts]), [e for p in parts for e in p.errors])
+                       np.concatenate([p.converged for p in parts]), [e for p in parts for e in p.errors],
+                       [w for p in parts for w in p.warnings])
 
 
 # ----------------------------------------------------------------------------------------- CSV
@@ -570,7 +606,8 @@ def format_rows(plan: Plan, r: BlockResult, keep=None) -> str:
         if keep is not None and not keep[j]:
             continue
         cells = ",".join("" if x != x else repr(x) for x in nums[j])
-        out.append(f"{keys[j]},{1 if r.converged[j] else 0},{cells},{p},{csv_field(r.errors[j])}\n")
+        out.append(f"{keys[j]},{1 if r.converged[j] else 0},{cells},{p},{csv_field(r.errors[j])},"
+                   f"{csv_field(r.warnings[j])}\n")
     return "".join(out)
 
 
@@ -765,12 +802,14 @@ def default_chunk(plan: Plan, dask: bool) -> int:
 
 @dataclass
 class SweepRun:
-    """What a run did: points in the sweep, computed now, found already written, not converged."""
+    """What a run did: points in the sweep, computed now, found already written, not converged,
+    and computed now with validity warnings."""
 
     n_points: int
     computed: int = 0
     resumed: int = 0
     failed: int = 0
+    warned: int = 0
 
 
 def run(plan: Plan, sink, done=None, dask=None, chunk=None, progress=False) -> SweepRun:
@@ -787,6 +826,7 @@ def run(plan: Plan, sink, done=None, dask=None, chunk=None, progress=False) -> S
         k = r.points.size if keep is None else int(keep.sum())
         stats.computed += k
         stats.failed += int((~r.converged if keep is None else (~r.converged & keep)).sum())
+        stats.warned += sum(1 for j, w in enumerate(r.warnings) if w and (keep is None or keep[j]))
         bar.update(k)
 
     try:
@@ -862,7 +902,7 @@ def run_to_file(plan: Plan, out: str, dask=None, chunk=None, progress=False) -> 
 
 def read_table(path: str, plan: Plan | None = None) -> dict:
     """A sweep's CSV as a table: {column: NumPy array}, rows in point order (floats: NaN where the
-    cell is empty; converged: bool; point: int; error: str)."""
+    cell is empty; converged: bool; point: int; error, warnings: str)."""
     import csv
 
     with open(path, newline="", encoding="utf-8") as f:
@@ -878,7 +918,7 @@ def read_table(path: str, plan: Plan | None = None) -> dict:
             table[c] = np.array([x == "1" for x in cells], dtype=bool)
         elif c == "point":
             table[c] = np.array([int(x) for x in cells], dtype=np.int64)
-        elif c == "error":
+        elif c in ("error", "warnings"):
             table[c] = np.array(cells, dtype=object)
         else:
             table[c] = np.array([float(x) if x else np.nan for x in cells])
@@ -906,11 +946,11 @@ def sweep(case, vary, out=None, dask=None, chunk=None, progress=False) -> dict:
     n = plan.n_points
     numbers = np.full((n, 9 * len(plan.rotor_names) + 2), np.nan)
     converged = np.zeros(n, dtype=bool)
-    errors = np.empty(n, dtype=object)
+    errors, warnings = np.empty(n, dtype=object), np.empty(n, dtype=object)
 
     def keep(r, _):
         numbers[r.points], converged[r.points] = r.numbers, r.converged
-        errors[r.points] = r.errors
+        errors[r.points], warnings[r.points] = r.errors, r.warnings
 
     run(plan, keep, dask=dask, chunk=chunk, progress=progress)
     table = {}
@@ -918,8 +958,9 @@ def sweep(case, vary, out=None, dask=None, chunk=None, progress=False) -> dict:
     for a, v in zip(plan.axes, plan.values_at(points)):
         table[a.key] = v.astype(float)
     table["converged"] = converged
-    for j, c in enumerate(plan.columns[len(plan.axes) + 1:-2]):
+    for j, c in enumerate(plan.columns[len(plan.axes) + 1:-3]):
         table[c] = numbers[:, j]
     table["point"] = points
     table["error"] = errors
+    table["warnings"] = warnings
     return table

@@ -109,13 +109,17 @@ def solve_wingtip_rotors(case) -> tuple[list, WingtipSolution]:
     return solutions, ws
 
 
+def wingtip_warnings(solutions, ws: WingtipSolution) -> list[str]:
+    """The validity warnings of every rotor, then the wing's."""
+    from .validity import validity_warnings
+
+    return [w for s in solutions for w in validity_warnings(s)] + wing_warnings(ws)
+
+
 def solve_wingtip_case(case) -> dict:
     """Solve every rotor of a case with a [wing]; the wingtip propeller in the tip vortex."""
-    from .api import validity_warnings
-
     solutions, ws = solve_wingtip_rotors(case)
-    warnings = [w for s in solutions for w in validity_warnings(s)] + wing_warnings(ws)
-    result = case_result(solutions, warnings)
+    result = case_result(solutions, wingtip_warnings(solutions, ws))
     result["wing"] = wing_result(ws)
     result["wingtip"] = wingtip_result(ws)
     return result
