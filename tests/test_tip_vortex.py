@@ -152,3 +152,71 @@ def test_equal_thrust_trim_finds_the_same_thrust_in_both():
     assert r["rpm_wingtip"] < ROTOR.rpm  # the vortex helps: less rpm for the same thrust
     n, s = trim_rpm(ROTOR, r["thrust_N"], STATE, CASE.environment)
     assert s.thrust == pytest.approx(r["thrust_N"], rel=1e-8)
+
+
+def _wingtip_case_data(**wing):
+    import tomllib
+
+    with open(builtin_case_path("wingtip_8x6.toml"), "rb") as f:
+        data = tomllib.load(f)
+    data["wing"].update(wing)
+    return data  # its geometry is builtin:seed_8x6, so the dict needs no base directory
+
+
+def test_solve_reports_the_power_saved_at_equal_thrust():
+    # coaxprop solve of a [wing] case: both propellers at the same thrust, rpm trimmed (by default
+    # the isolated propeller's thrust at its rpm); the vortex case gives that thrust at its rpm
+    import coaxprop
+
+    res = coaxprop.solve_case(_wingtip_case_data())
+    q = res["wingtip"]["equal_thrust"]
+    iso = res["wingtip"]["isolated"]
+    assert q["thrust_N"] == iso["thrust_N"] and q["rpm_isolated"] == iso["rpm"]
+    assert q["power_W_isolated"] == iso["power_W"]
+    s = solve(ROTOR.replace(rpm=q["rpm_wingtip"]), STATE, CASE.environment,
+              (solve_wingtip(ROTOR, SETUP, STATE, CASE.environment).vortex.field(ROTOR.rotation_sign),))
+    assert s.thrust == pytest.approx(q["thrust_N"], rel=1e-6)
+    assert s.power == pytest.approx(q["power_W_wingtip"], rel=1e-6)
+    assert q["power_saved_W"] == pytest.approx(q["power_W_isolated"] - q["power_W_wingtip"], rel=1e-12)
+    assert q["power_saved_W"] > 0.0  # against the vortex the propeller needs less power for the thrust
+
+
+def test_equal_thrust_target_is_a_case_value():
+    import coaxprop
+
+    q = coaxprop.solve_case(_wingtip_case_data(equal_thrust_N=2.0))["wingtip"]["equal_thrust"]
+    assert q["thrust_N"] == 2.0
+    for which in ("isolated", "wingtip"):
+        n, s = trim_rpm(ROTOR, 2.0, STATE, CASE.environment, () if which == "isolated" else
+                        (solve_wingtip(ROTOR, SETUP, STATE, CASE.environment).vortex.field(ROTOR.rotation_sign),))
+        assert q[f"rpm_{which}"] == pytest.approx(n, rel=1e-9)
+
+
+@pytest.mark.parametrize("value, why", [(-1.0, "must be greater than 0"), ("x", "must be a number"),
+                                         (1000.0, "is not reached between"),
+                                         (400.0, "supersonic")])
+def test_bad_equal_thrust_target_is_refused_naming_it(value, why, tmp_path):
+    import coaxprop
+    from coaxprop.errors import CaseError
+
+    data = _wingtip_case_data(equal_thrust_N=value)
+    if value == 400.0:  # reached only near 16,000 rpm, where a 0.25 m propeller's tips are supersonic
+        for r in data["rotor"]:
+            r["radius_m"] = 0.25
+    with pytest.raises(CaseError) as e:
+        coaxprop.solve_case(data)
+    assert e.value.key == "wing.equal_thrust_N" and why in e.value.message
+
+
+def test_no_thrust_to_match_gives_no_equal_thrust_comparison_and_says_why():
+    # a windmilling propeller (negative thrust at its rpm): the default target makes no sense
+    import coaxprop
+
+    data = _wingtip_case_data()
+    for r in data["rotor"]:
+        r["rpm"] = 2500.0
+    res = coaxprop.solve_case(data)
+    assert res["wingtip"]["isolated"]["thrust_N"] < 0.0
+    assert res["wingtip"]["equal_thrust"] is None
+    assert any(w.startswith("wing: no equal-thrust comparison: the isolated propeller gives no thrust")
+               for w in res["warnings"])

@@ -17,6 +17,8 @@
     propeller_distance_m = 0.30         # tip leading edge to the propeller disk, along the axis
     tip_offset_m = [0.0, 0.0]           # the tip from the propeller axis: [outboard, up]
     fourier_terms = 60
+    equal_thrust_N = 2.85               # optional: the thrust of the equal-thrust power comparison;
+                                        #  default the isolated propeller's thrust at its rpm
 
     [wing.vortex]                       # all optional
     circulation = "root"                # "root" or "max"
@@ -135,13 +137,14 @@ def parse_wing(t: Table, rotors: list[Rotor], rotors_raw: list, flight: FlightSt
     distance = t.number("propeller_distance_m", gt=0.0)
     offset = t.vector("tip_offset_m", np.zeros(2), n=2)
     terms = t.integer("fourier_terms", 60, ge=1, le=MAX_FOURIER_TERMS)
+    target = t.number("equal_thrust_N", None, gt=0.0)
     vortex = parse_vortex(t.table("vortex", None))
     t.finish()
     if not airspeed(rotor, flight) > 0.0:
         raise CaseError("flight.velocity_m_s", "a [wing] needs airspeed: the freestream at the propeller is zero")
     setup = WingtipSetup(wing=wing, set_by=set_by, value=value, tip=tip, distance=distance,
                          tip_offset=(float(offset[0]), float(offset[1])), vortex=vortex, terms=terms,
-                         propeller=prop)
+                         propeller=prop, equal_thrust=target)
     out = list(rotors)
     out[i] = rotor
     return setup, out

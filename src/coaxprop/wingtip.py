@@ -70,6 +70,8 @@ class WingtipSetup:
         propeller axis [m]
     vortex: VortexModel; terms: Fourier terms of the lifting line
     propeller: the name of the rotor at the tip (case files)
+    equal_thrust: the thrust [N] both propellers are trimmed to for the power comparison of
+        `coaxprop solve` (equal_thrust); None: the isolated propeller's thrust at its rpm
     """
 
     wing: Wing
@@ -81,6 +83,7 @@ class WingtipSetup:
     vortex: VortexModel = field(default_factory=VortexModel)
     terms: int = DEFAULT_FOURIER_TERMS
     propeller: str = ""
+    equal_thrust: float | None = None
 
 
 @dataclass(frozen=True)
@@ -223,21 +226,27 @@ def trim_rpm(rotor: Rotor, thrust: float, state: FlightState, environment: Envir
 
 
 def equal_thrust(rotor: Rotor, setup: WingtipSetup, state: FlightState, environment: Environment = Environment(),
-                 thrust: float | None = None, bracket=None) -> dict:
+                 thrust: float | None = None, bracket=None, base: WingtipSolution | None = None) -> dict:
     """Shaft power at the same thrust with and without the vortex, rpm trimmed in both.
 
-    thrust [N]: the required thrust; default the isolated propeller's thrust at its own rpm.
+    thrust [N]: the required thrust; default the isolated propeller's thrust at its own rpm (which
+    then needs no trim). base: the solve_wingtip result of this point, if already at hand.
     Returns thrust_N, rpm and power_W of each ('_wingtip', '_isolated'), 'power_saved_W' (positive
     when the propeller in the vortex needs less shaft power) and 'power_saved_percent' (of the
-    isolated power)."""
-    base = solve_wingtip(rotor, setup, state, environment)
+    isolated power). Raises ConvergenceError when the thrust is not reached in the rpm bracket."""
+    base = solve_wingtip(rotor, setup, state, environment) if base is None else base
     field_ = (base.vortex.field(rotor.rotation_sign),)
-    target = base.isolated.thrust if thrust is None else float(thrust)
-    n_iso, s_iso = trim_rpm(rotor, target, state, environment, (), bracket)
+    if thrust is None:
+        target, n_iso, s_iso = base.isolated.thrust, rotor.rpm, base.isolated
+    else:
+        target = float(thrust)
+        n_iso, s_iso = trim_rpm(rotor, target, state, environment, (), bracket)
     n_wt, s_wt = trim_rpm(rotor, target, state, environment, field_, bracket)
     saved = s_iso.power - s_wt.power
     return {"thrust_N": target, "rpm_isolated": n_iso, "rpm_wingtip": n_wt,
             "power_W_isolated": s_iso.power, "power_W_wingtip": s_wt.power,
             "eta_isolated": coefficients(s_iso)["eta"], "eta_wingtip": coefficients(s_wt)["eta"],
             "power_saved_W": saved, "power_saved_percent": 100.0 * saved / s_iso.power,
+            "section_mach_max_isolated": float(s_iso.elements.mach.max()),
+            "section_mach_max_wingtip": float(s_wt.elements.mach.max()),
             "gamma_v_m2_s": base.vortex.circulation}

@@ -12,9 +12,11 @@ import math
 
 import numpy as np
 
+from .errors import CaseError, ConvergenceError
 from .results import case_result, rotor_result
 from .solver import solve
-from .wingtip import WingtipSolution, solve_wingtip
+from .validity import MACH_REFUSE
+from .wingtip import WingtipSolution, equal_thrust, solve_wingtip
 
 WING_CL_WARNING = 1.4  # section cl beyond which the (linear, attached-flow) lifting line is doubtful
 
@@ -116,12 +118,42 @@ def wingtip_warnings(solutions, ws: WingtipSolution) -> list[str]:
     return [w for s in solutions for w in validity_warnings(s)] + wing_warnings(ws)
 
 
+def equal_thrust_result(case, ws: WingtipSolution) -> tuple[dict | None, list[str]]:
+    """The equal-thrust comparison (wingtip.equal_thrust: rpm trimmed with and without the vortex to
+    the same thrust, the shaft power saved) and its warnings. A target given as wing.equal_thrust_N
+    that cannot be met is a CaseError naming it; the default target (the isolated propeller's
+    thrust at its rpm) that cannot be met gives None and a warning saying why."""
+    setup = ws.setup
+    rotor = ws.isolated.rotor
+    given = setup.equal_thrust is not None
+    try:
+        if not given and not ws.isolated.thrust > 0.0:
+            raise ValueError(f"the isolated propeller gives no thrust ({ws.isolated.thrust:.4g} N) at "
+                             f"{rotor.rpm:g} rpm: no thrust to match")
+        out = equal_thrust(rotor, setup, case.flight, case.environment, thrust=setup.equal_thrust, base=ws)
+        for which in ("isolated", "wingtip"):
+            mach = out[f"section_mach_max_{which}"]
+            if mach > MACH_REFUSE:
+                raise ValueError(f"the {which} propeller needs {out['rpm_' + which]:.5g} rpm, where its "
+                                 f"blade sections reach Mach {mach:.3g} (supersonic)")
+    except (ConvergenceError, ValueError) as e:
+        why = e.message if isinstance(e, ConvergenceError) else str(e)
+        if given:
+            raise CaseError("wing.equal_thrust_N", f"the equal-thrust comparison cannot be made: {why} "
+                            f"(got {setup.equal_thrust:g})") from None
+        return None, [f"wing: no equal-thrust comparison: {why}"]
+    return out, []
+
+
 def solve_wingtip_case(case) -> dict:
-    """Solve every rotor of a case with a [wing]; the wingtip propeller in the tip vortex."""
+    """Solve every rotor of a case with a [wing]; the wingtip propeller in the tip vortex, and the
+    same propeller without it at the same rpm and (rpm trimmed) at the same thrust."""
     solutions, ws = solve_wingtip_rotors(case)
-    result = case_result(solutions, wingtip_warnings(solutions, ws))
+    same_thrust, said = equal_thrust_result(case, ws)
+    result = case_result(solutions, wingtip_warnings(solutions, ws) + said)
     result["wing"] = wing_result(ws)
     result["wingtip"] = wingtip_result(ws)
+    result["wingtip"]["equal_thrust"] = same_thrust
     return result
 
 
@@ -144,4 +176,10 @@ def summary_lines(result: dict) -> list[str]:
     lines.append(f"propeller {wt['propeller']} in the vortex vs isolated: thrust {a['thrust_N']:.4g} vs "
                  f"{b['thrust_N']:.4g} N ({ch['thrust_percent']:+.2f} %), power {a['power_W']:.4g} vs "
                  f"{b['power_W']:.4g} W ({ch['power_percent']:+.2f} %){eta}")
+    q = wt.get("equal_thrust")
+    if q is not None:
+        lines.append(f"at equal thrust {q['thrust_N']:.4g} N (rpm trimmed): {q['rpm_wingtip']:.5g} rpm in the vortex vs "
+                     f"{q['rpm_isolated']:.5g} isolated, shaft power {q['power_W_wingtip']:.4g} vs "
+                     f"{q['power_W_isolated']:.4g} W: {'saved' if q['power_saved_W'] >= 0 else 'lost'} "
+                     f"{abs(q['power_saved_W']):.3g} W ({abs(q['power_saved_percent']):.2f} %)")
     return lines
