@@ -98,7 +98,9 @@ def test_builtin_8x6_geometry_is_built_from_the_pitch():
     b = rotor.blade
     P = 6.0 * 0.0254
     assert b.radius == pytest.approx(4.0 * 0.0254)
-    assert np.allclose(b.twist, np.arctan(P / (2.0 * np.pi * b.r)), atol=1e-7)  # the table carries 1e-6 deg
+    given = np.isclose(b.r_R * 40.0, np.round(b.r_R * 40.0), rtol=0.0, atol=1e-9)  # the file's 0.15, 0.175, ... 1
+    assert given.sum() == 35  # the solver's sections keep every station of the file (cases.solver_stations)
+    assert np.allclose(b.twist[given], np.arctan(P / (2.0 * np.pi * b.r[given])), atol=1e-7)  # table: 1e-6 deg
     assert math.degrees(rotor.collective) == pytest.approx(10.0)
     assert b.chord[0] / b.radius == pytest.approx(0.13)  # APC 10x5 c/R at the root section
 

@@ -20,6 +20,8 @@ from .validate import Table, show
 
 HUB_TOLERANCE_R = 1e-3  # sections may sit this fraction of R inside the hub radius (r/R rounding)
 MAX_SECTIONS = 2000
+DEFAULT_SECTIONS = 40  # cosine-spaced solver sections added to the given stations (solver_stations)
+SPACINGS = ("auto", "given", "uniform", "cosine")
 MAX_AZIMUTHS = 3600
 MAX_SWEEP_DEG = 60.0  # simple-sweep theory: |sweep| below this (cos(sweep) >= 0.5)
 
@@ -203,10 +205,12 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
     blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=r, chord=chord, twist=np.radians(twist),
                   sweep=None if sweep is None else np.radians(sweep))
     n = t.integer("n_sections", None, ge=2, le=MAX_SECTIONS)
-    if n is not None:
-        spacing = t.string("spacing", "uniform", choices=("uniform", "cosine"))
-        x = np.linspace(0.0, 1.0, n) if spacing == "uniform" else 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, n)))
-        new_r = r[0] + (r[-1] - r[0]) * x
+    spacing = t.string("spacing", "auto" if n is None else "uniform", choices=SPACINGS)
+    if spacing == "given" and n is not None:
+        raise CaseError(t.key("n_sections"), f"spacing = \"given\" solves at the given stations; give no "
+                        f"n_sections with it (got {n})")
+    if spacing != "given":
+        new_r = solver_stations(r, DEFAULT_SECTIONS if n is None else n, spacing)
         c, tw = blade.interpolate(new_r)
         blade = Blade(blades=blades, radius=radius, hub_radius=hub, r=new_r, chord=c, twist=tw,
                       sweep=blade.interpolate_sweep(new_r))
@@ -223,6 +227,27 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
                                     f"{blade.r[0] / radius:g} and {blade.r[-1] / radius:g} (got {v:g})")
             blade = with_sections(blade, x * radius, double=double)
     return blade
+
+
+def solver_stations(r: np.ndarray, n: int, spacing: str) -> np.ndarray:
+    """The radii [m] the blade is solved at, from the given stations r [m] (the blade runs from r[0]
+    to r[-1], its geometry linear between them).
+
+    "uniform" / "cosine": n sections, evenly or cosine-spaced (clustered at root and tip);
+    "auto" (the default): the given stations and n cosine-spaced ones between them, the cosine
+    ones dropped within 1e-3 of the blade's length of a given station. Cosine spacing because the
+    loads fall to zero at the tip as the square root of the distance (Prandtl's F): measured on
+    Harrington rotor 1 in hover at 8 deg collective, the thrust with 50 uniform sections is 1.5 %
+    below the converged value and with 50 cosine-spaced sections 0.07 %; given stations are kept
+    so that no kink of the geometry is cut. Three given stations (CONTRACT.md's example) solved
+    as they are gave 63 % too little thrust there."""
+    u = np.linspace(0.0, 1.0, n)
+    x = u if spacing == "uniform" else 0.5 * (1.0 - np.cos(np.pi * u))
+    new_r = r[0] + (r[-1] - r[0]) * x
+    if spacing != "auto":
+        return new_r
+    gap = np.abs(new_r[:, None] - r[None, :]).min(axis=1)
+    return np.union1d(r, new_r[gap > 1e-3 * (r[-1] - r[0])])
 
 
 def check_sections(r, chord, twist, radius, hub, r_key, c_key, t_key, chord_unit=1.0):
