@@ -22,8 +22,9 @@ def both(p: Sections):
 @settings(max_examples=60, derandomize=True, deadline=None)
 @given(ux=st.floats(-60.0, 60.0), omega_r=st.floats(5.0, 250.0), pitch=st.floats(-20.0, 60.0),
        r=st.floats(0.12, 1.0), blades=st.integers(1, 8), cl_max=st.floats(0.6, 1.6),
-       alpha0=st.floats(-6.0, 2.0), hub=st.booleans())
-def test_compiled_and_numpy_roots_agree_in_every_flow_state(ux, omega_r, pitch, r, blades, cl_max, alpha0, hub):
+       alpha0=st.floats(-6.0, 2.0), hub=st.booleans(), up=st.one_of(st.just(0.0), st.floats(0.0, 80.0)))
+def test_compiled_and_numpy_roots_agree_in_every_flow_state(ux, omega_r, pitch, r, blades, cl_max, alpha0, hub, up):
+    # up: the in-plane freestream speed in the momentum mass flux (Glauert; bemt.py)
     polar = AnalyticPolar(cl_alpha=5.9, alpha0=np.radians(alpha0), cl_max=cl_max, cl_min=-0.8 * cl_max,
                           cd0=0.012, cd1=0.0, cd2=0.9, cd_max=1.3)
     R = 0.5
@@ -31,7 +32,7 @@ def test_compiled_and_numpy_roots_agree_in_every_flow_state(ux, omega_r, pitch, 
     x = radii / R
     p = Sections(r=radii, chord=0.08 * R * (1.2 - 0.5 * x), pitch=np.radians(pitch) / np.maximum(x, 0.3),
                  ux=np.full(12, ux), ut=omega_r * x + 0.0, blades=blades, radius=R,
-                 hub_radius=0.1 * R if hub else 0.0, polar=polar)
+                 hub_radius=0.1 * R if hub else 0.0, polar=polar, uip=up)
     ref, fast = both(p)
     assert ref.converged.all() and fast.converged.all()
     # both iterate to the same 1e-12 rad tolerance from the same brackets: the roots agree to it

@@ -202,3 +202,86 @@ def test_ordinary_climb_is_not_reported_as_turbulent_wake():
     # momentum theory holds in climb away from windmilling: no element in the empirical band
     assert result["rotors"]["rotor1"]["turbulent_wake_fraction"] == 0.0
     assert result["warnings"] == []
+
+
+# ----------------------------------------------------------------------------------------------
+# forward flight: Glauert's momentum theory (bemt.py, the in-plane speed U_p in the mass flux)
+# ----------------------------------------------------------------------------------------------
+
+def disk_mean_axial_induction(s: RotorSolution) -> float:
+    """Area-weighted mean over the disk (hub to tip, every azimuth) of w cos(phi) [m/s]."""
+    wa = s.elements.w * np.cos(s.elements.phi)
+    r = s.blade.r
+    return float(np.mean((wa * r) @ trapezoid_weights(r)) * 2.0 / (r[-1] ** 2 - r[0] ** 2))
+
+
+@pytest.mark.parametrize("mu", [0.15, 0.2, 0.3])  # beyond, the reverse-flow region grows (w_a / U_p 0.08 at 0.5)
+def test_edgewise_induction_approaches_glauerts_high_speed_limit(mu):
+    # drag-free, no losses: each annulus carries dT = 4 pi r rho w_a sqrt(U_p^2 + w_a^2) dr, so with
+    # w_a << U_p the disk-mean induction is T / (2 rho A' U_p) (Glauert; A' the annulus from hub
+    # to tip), to O((w_a / U_p)^2): here w_a / U_p < 0.1, so 1 %
+    rotor = uniform_inflow_rotor(2).replace(tip_loss=False, hub_loss=False, azimuths=24)
+    V = mu * rotor.omega * rotor.radius
+    s = solve(rotor, FlightState(velocity=V, inflow_angle=math.radians(90.0)))
+    r = s.blade.r
+    area = math.pi * (r[-1] ** 2 - r[0] ** 2)
+    glauert = s.thrust / (2.0 * s.environment.density * area * V)
+    assert disk_mean_axial_induction(s) == pytest.approx(glauert, rel=0.01)
+    # the axial-only mass flux (METHOD.md as written) keeps nearly the hover induction instead
+    axial = solve(rotor.replace(momentum="axial"), FlightState(velocity=V, inflow_angle=math.radians(90.0)))
+    assert disk_mean_axial_induction(axial) > 3.0 * glauert
+
+
+def uniform_inflow_thrust(sigma, a, theta, mu):
+    """CT of a rotor at collective theta [rad] and advance ratio mu with uniform inflow (Johnson,
+    Helicopter Theory, sec. 5.3; Leishman, Principles of Helicopter Aerodynamics, eq. 3.?):
+    CT = (sigma a / 2) (theta / 3 (1 + 3/2 mu^2) - lambda / 2), lambda = CT / (2 sqrt(mu^2 + lambda^2))."""
+    from scipy.optimize import brentq
+
+    def excess(ct):
+        lam = brentq(lambda l: l - ct / (2.0 * math.sqrt(mu * mu + l * l)), 1e-9, 1.0)
+        return 0.5 * sigma * a * (theta / 3.0 * (1.0 + 1.5 * mu * mu) - lam / 2.0) - ct
+
+    return brentq(excess, 1e-7, 0.05)
+
+
+def test_translational_lift_follows_uniform_inflow_momentum_theory():
+    # at a fixed collective the thrust rises with edgewise speed as the induced inflow falls (the
+    # power bucket's cause). The BEMT's rise over hover, CT(mu) / CT(0), against uniform-inflow
+    # theory with the same solidity and lift slope: within 3 % (BEMT has tip loss and a
+    # non-uniform inflow; the ratio cancels most of both)
+    case = coaxprop.cases.load_case(_harrington_dict(8.0))
+    rotor = case.rotors[0].replace(azimuths=24)
+    tip = rotor.omega * rotor.radius
+    sigma, a, theta = rotor.blade.solidity(), 5.73, math.radians(8.0)
+    ct = {}
+    for mom in ("glauert", "axial"):
+        for mu in (0.0, 0.05, 0.1, 0.15):
+            st = FlightState(velocity=mu * tip, inflow_angle=math.radians(90.0))
+            s = solve(rotor.replace(momentum=mom), st, Environment())
+            ct[mom, mu] = s.thrust / (1.225 * math.pi * rotor.radius ** 2 * tip ** 2)
+    ref0 = uniform_inflow_thrust(sigma, a, theta, 0.0)
+    for mu in (0.05, 0.1, 0.15):
+        expected = uniform_inflow_thrust(sigma, a, theta, mu) / ref0
+        assert ct["glauert", mu] / ct["glauert", 0.0] == pytest.approx(expected, rel=0.03), mu
+    # the axial-only mass flux misses most of it
+    assert ct["axial", 0.1] / ct["axial", 0.0] < 1.05 < uniform_inflow_thrust(sigma, a, theta, 0.1) / ref0
+
+
+@pytest.mark.parametrize("flight", ["hover", "climb", "oblique_descent"])
+def test_both_momentum_options_agree_where_there_is_no_in_plane_flow(flight):
+    case = coaxprop.cases.load_case(_harrington_dict(8.0))
+    rotor = case.rotors[0]
+    st = FLIGHTS[flight] if flight != "oblique_descent" else FlightState(velocity=6.0, inflow_angle=math.pi)
+    a, b = solve(rotor, st), solve(rotor.replace(momentum="axial"), st)
+    assert a.thrust == b.thrust and a.torque == b.torque
+
+
+def test_momentum_option_is_read_and_checked():
+    case = _harrington_dict(8.0)
+    case["rotor"][0]["momentum"] = "axial"
+    assert coaxprop.cases.load_case(case).rotors[0].momentum == "axial"
+    case["rotor"][0]["momentum"] = "glauret"
+    with pytest.raises(coaxprop.CaseError) as e:
+        coaxprop.cases.load_case(case)
+    assert e.value.key == "rotor.rotor1.momentum"

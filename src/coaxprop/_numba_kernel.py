@@ -122,7 +122,7 @@ def loss_factor(x):
 
 
 @jit
-def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix):
+def resid(phi, r, c, pitch, ux, ut, up, B, k_tip, k_hub, e, fd, cf, ix):
     sin, cos = math.sin(phi), math.cos(phi)
     W = ux * sin + ut * cos
     w = ut * sin - ux * cos
@@ -139,11 +139,14 @@ def resid(phi, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix):
             t = s + 1.0
             g = 0.5 + t * (-1.0 / 3.0 + t * (7.0 / 6.0 - t / 3.0))
         q = abs(wa) * g / max(W, 1e-300)
+    if up != 0.0:  # Glauert: the resultant speed's mass flux (bemt.py)
+        v = up / max(W, 1e-300)
+        q = math.sqrt(q * q + v * v)
     return (4.0 * math.pi) * r * F * q * w - (0.5 * B) * c * cl * W
 
 
 @jit
-def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix, xtol, maxiter):
+def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, up, B, k_tip, k_hub, e, fd, cf, ix, xtol, maxiter):
     if fa == 0.0:
         return a, True
     if fb == 0.0:
@@ -154,7 +157,7 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, 
     xm = a if abs(fa) < abs(fb) else b
     for _ in range(maxiter):
         xt = a + t * (b - a)
-        ft = resid(xt, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, ix)
+        ft = resid(xt, r, c, pitch, ux, ut, up, B, k_tip, k_hub, e, fd, cf, ix)
         if (ft > 0.0) == (fa > 0.0):
             cc, fc = a, fa
         else:
@@ -175,7 +178,7 @@ def chandrupatla(a, b, fa, fb, r, c, pitch, ux, ut, B, k_tip, k_hub, e, fd, cf, 
 
 
 @jit
-def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, fd, cf, ix, xtol, maxiter, pts):
+def solve_one(ri, ci, th, uxi, uti, upi, gi, B, R, Rhub, tip_loss, hub_loss, e, fd, cf, ix, xtol, maxiter, pts):
     """Element e's root (bemt.py: brackets, first guess, narrowed bracket, Chandrupatla); gi is
     a warm-start angle or NaN; pts a scratch array of 6."""
     half = 0.5 * math.pi * (1.0 - 1e-9)
@@ -226,7 +229,7 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, fd, c
         fb = -0.5 * B * ci * cl0 * V0
     found = False
     for j in range(m):
-        fj = resid(pts[j], ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix)
+        fj = resid(pts[j], ri, ci, th, uxi, uti, upi, B, k_tip, k_hub, e, fd, cf, ix)
         if fj >= 0.0:
             b, fb = pts[j], fj
             found = True
@@ -235,16 +238,16 @@ def solve_one(ri, ci, th, uxi, uti, gi, B, R, Rhub, tip_loss, hub_loss, e, fd, c
     if not found:
         b = upper
         if positive:
-            fb = resid(upper, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix)
+            fb = resid(upper, ri, ci, th, uxi, uti, upi, B, k_tip, k_hub, e, fd, cf, ix)
     if a == lower and not positive:
-        fa = resid(lower, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix)
+        fa = resid(lower, ri, ci, th, uxi, uti, upi, B, k_tip, k_hub, e, fd, cf, ix)
     good = (fa <= 0.0 and fb >= 0.0) and math.isfinite(fa) and math.isfinite(fb)
-    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, B, k_tip, k_hub, e, fd, cf, ix, xtol, maxiter)
+    x, conv = chandrupatla(a, b, fa, fb, ri, ci, th, uxi, uti, upi, B, k_tip, k_hub, e, fd, cf, ix, xtol, maxiter)
     return x, conv and good
 
 
 @jit
-def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, xtol, maxiter, guess):
+def solve(r, chord, pitch, ux, ut, up, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, xtol, maxiter, guess):
     """Every element's root, one after another (small problems)."""
     n = r.size
     phi = np.empty(n)
@@ -252,13 +255,13 @@ def solve(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, x
     pts = np.empty(6)
     for i in range(n):
         gi = guess[i] if guess.size == n else np.nan
-        phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss, hub_loss,
-                                  i, fd, cf, ix, xtol, maxiter, pts)
+        phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], up[i], gi, B, R, Rhub, tip_loss,
+                                  hub_loss, i, fd, cf, ix, xtol, maxiter, pts)
     return phi, ok
 
 
 @njit(cache=True, nogil=True, parallel=True)
-def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, xtol, maxiter, guess):
+def solve_parallel(r, chord, pitch, ux, ut, up, B, R, Rhub, tip_loss, hub_loss, fd, cf, ix, xtol, maxiter, guess):
     """Every element's root, spread over the cores in blocks (large problems); the same roots as
     solve, bit for bit (each element's iteration is independent of the others)."""
     n = r.size
@@ -270,6 +273,6 @@ def solve_parallel(r, chord, pitch, ux, ut, B, R, Rhub, tip_loss, hub_loss, fd, 
         pts = np.empty(6)
         for i in range(ib * block, min(n, (ib + 1) * block)):
             gi = guess[i] if guess.size == n else np.nan
-            phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], gi, B, R, Rhub, tip_loss,
+            phi[i], ok[i] = solve_one(r[i], chord[i], pitch[i], ux[i], ut[i], up[i], gi, B, R, Rhub, tip_loss,
                                       hub_loss, i, fd, cf, ix, xtol, maxiter, pts)
     return phi, ok

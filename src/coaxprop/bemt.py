@@ -10,12 +10,23 @@ inflow angle phi (the seed's eq. 14 divided by W, so the trivial root W = 0 is g
 
     f(phi) = 4 pi r F q w - (B c cl / 2) W,     q = |U_z + w_a| / W = |sin(phi)|
 
-q is the momentum theory's mass-flux speed |U_z + w_a| over W. Momentum theory fails in the
+q is the momentum theory's mass-flux speed |U_z + w_a| over W. With an in-plane freestream speed
+U_p (edgewise or oblique flight) the mass flux through the annulus is that of the resultant speed
+at the disk, as in Glauert's momentum theory of a rotor in forward flight (Glauert 1926, ARC R&M
+1111; Johnson, Helicopter Theory, sec. 4.1: T = 2 rho A v sqrt(V_p^2 + (V_z + v)^2)):
+
+    q = sqrt((U_z + w_a)^2 + U_p^2) / W,
+
+so the induced velocity falls with forward speed (translational lift, the power bucket) and the
+momentum balance has a root in every state where U_p > 0. In axial flow U_p = 0 and q is as
+above. U_p is the uniform freestream's in-plane speed at the hub (not the rotation, nor another
+rotor's swirl or a vortex's, which carry no mass through the disk); Rotor.momentum = "axial"
+leaves it out (METHOD.md section 2 as written, the seed's equations). Momentum theory fails in the
 turbulent-wake and vortex-ring states, where the rotor opposes the flow through it and
 a = -w_a / U_z > 0.4 (a windmilling propeller; a rotor in axial descent). There the mass-flux speed
 is taken from Buhl's empirical curve (NREL/TP-500-36834, 2005; F = 1 inside it, F multiplies the
 momentum term as elsewhere) for 0.4 < a < 1, and from a cubic joining Buhl's value and slope at
-a = 1 to the hover point (U_z = 0, q = |sin phi|) for a > 1. Written with s = U_z / w_a in (-2.5, 0):
+a = 1 to the hover point (U_z = 0, q = |sin phi|) for a > 1 (U_p added in quadrature as above). Written with s = U_z / w_a in (-2.5, 0):
 
     |U_z + w_a| -> |w_a| g(s),  g = 2/9 s^2 + 1/9 s + 7/18  (s <= -1),
                                 g = 1/2 - t/3 + 7/6 t^2 - t^3/3, t = s + 1  (s > -1)
@@ -59,6 +70,8 @@ class Sections:
     density [kg/m^3], viscosity [m^2/s], speed_of_sound [m/s]; tip_loss, hub_loss: bool
     ur: arriving radial velocity U_r [m/s]; sweep: quarter-chord sweep, positive back [rad]
     (used only where sweep is non-zero: section_polar)
+    uip: the in-plane freestream speed U_p that counts in the momentum mass flux [m/s] (module
+    docstring; 0 in axial flow)
     """
 
     r: np.ndarray
@@ -77,6 +90,7 @@ class Sections:
     hub_loss: bool = True
     ur: np.ndarray = 0.0
     sweep: np.ndarray = 0.0
+    uip: np.ndarray = 0.0
 
 
 @dataclass(frozen=True)
@@ -85,7 +99,8 @@ class SectionSolution:
 
     phi: inflow angle [rad]; alpha: angle of attack [rad]; W: resultant speed [m/s];
     w: induced speed normal to W [m/s] (axial part w cos(phi), swirl part w sin(phi));
-    cl, cd; F: loss factor; q: mass-flux speed over W (|sin(phi)| outside the turbulent-wake band);
+    cl, cd; F: loss factor; q: mass-flux speed over W (|sin(phi)| outside the turbulent-wake band
+    in axial flow);
     reynolds, mach; dT: thrust per unit span, all blades [N/m]; dQ: torque per unit span [N m/m];
     turbulent_wake: element in the empirical band; converged: root found to tolerance
     """
@@ -186,6 +201,8 @@ def _state(phi, p: Sections, k=None):
     if np.any(band):
         s = np.where(band, p.ux / np.where(band, wa, 1.0), 0.0)
         q = np.where(band, np.abs(wa) * turbulent_wake_g(s) / Wpos, abs_sin)
+    if np.any(p.uip):
+        q = np.sqrt(q * q + (p.uip / Wpos) ** 2)  # Glauert: the resultant speed's mass flux
     return W, w, alpha, cl, cd, F, q, band, reynolds, mach
 
 
@@ -330,7 +347,7 @@ def flatten(p: Sections) -> Sections:
     the polar bound to each element's radius."""
     shape = np.broadcast_shapes(*(np.shape(x) for x in (p.r, p.chord, p.pitch, p.ux, p.ut)))
     flat = {k: np.ascontiguousarray(np.broadcast_to(getattr(p, k), shape), dtype=float).ravel()
-            for k in ("r", "chord", "pitch", "ux", "ut", "ur", "sweep")}
+            for k in ("r", "chord", "pitch", "ux", "ut", "ur", "sweep", "uip")}
     return replace(p, polar=bind_polar(p.polar, flat["r"] / p.radius), **flat)
 
 
@@ -338,7 +355,7 @@ def subset(p: Sections, polar, idx) -> Sections:
     """The flat problem restricted to the elements idx (polar: the unbound polar)."""
     r = p.r[idx]
     return replace(p, r=r, chord=p.chord[idx], pitch=p.pitch[idx], ux=p.ux[idx], ut=p.ut[idx],
-                   ur=p.ur[idx], sweep=p.sweep[idx], polar=bind_polar(polar, r / p.radius))
+                   ur=p.ur[idx], sweep=p.sweep[idx], uip=p.uip[idx], polar=bind_polar(polar, r / p.radius))
 
 
 CHUNK = 16384  # elements solved together: large enough to amortise NumPy's call overhead,
@@ -387,7 +404,7 @@ def _solve_flat(fp: Sections, polar, xtol, maxiter, phi_guess=None, compiled=Fal
         if compiled and not np.any(fp.sweep) and kernel.supports(fp.polar, fp.r.size):
             phi, ok = kernel.solve_roots(fp.r, fp.chord, fp.pitch, fp.ux, fp.ut, fp.blades, fp.radius,
                                          fp.hub_radius, fp.tip_loss, fp.hub_loss, fp.polar, xtol, maxiter,
-                                         phi_guess, fp.viscosity, fp.speed_of_sound)
+                                         phi_guess, fp.viscosity, fp.speed_of_sound, fp.uip)
             bracketed = True
         else:
             lower, upper, phi0, cl0, V0 = brackets(fp)
@@ -413,7 +430,7 @@ def momentum_loads(p: Sections, s: SectionSolution):
     """Loads per unit span in the seed's momentum form (eqs. 33, 34), [N/m] and [N m/m]:
 
     dT/dr = rho [4 pi r F h w cos(phi) - (B c cd / 2) W^2 sin(phi)],
-    dQ/dr = rho [4 pi r F h w sin(phi) + (B c cd / 2) W^2 cos(phi)] r,   h = q W = |U_z + w_a|.
+    dQ/dr = rho [4 pi r F h w sin(phi) + (B c cd / 2) W^2 cos(phi)] r,   h = q W (the mass-flux speed).
 
     At convergence these equal the blade-element loads of solve_sections.
     """

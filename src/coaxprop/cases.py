@@ -163,9 +163,10 @@ def parse_rotor(raw: Any, index: int, base_dir: str, flight: FlightState | None 
     mount = parse_mount(mount_t) if mount_t is not None else Mount()
     tip_loss = t.boolean("tip_loss", True)
     hub_loss = t.boolean("hub_loss", True)
+    momentum = t.string("momentum", "glauert", choices=("glauert", "axial"))
     t.finish()
     return Rotor(name=name, blade=blade, polar=polar, rpm=rpm, rotation=rotation, collective=collective,
-                 azimuths=azimuths, mount=mount, tip_loss=tip_loss, hub_loss=hub_loss)
+                 azimuths=azimuths, mount=mount, tip_loss=tip_loss, hub_loss=hub_loss, momentum=momentum)
 
 
 def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: str) -> Blade:

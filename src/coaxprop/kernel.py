@@ -99,12 +99,14 @@ def supports(polar, n) -> bool:
 
 
 def solve_roots(r, chord, pitch, ux, ut, blades, radius, hub_radius, tip_loss, hub_loss, polar, xtol,
-                maxiter, phi_guess=None, viscosity=1.46e-5, speed_of_sound=340.3):
+                maxiter, phi_guess=None, viscosity=1.46e-5, speed_of_sound=340.3, uip=None):
     """Roots phi [rad] and convergence flags of flat element arrays (bemt.py's problem; polar bound
     to the elements, viscosity [m^2/s] and speed_of_sound [m/s] for a table polar's Reynolds and
-    Mach numbers); large problems are spread over the cores (the same roots, bit for bit)."""
+    Mach numbers, uip [m/s] the in-plane speed in the mass flux, None for 0); large problems are
+    spread over the cores (the same roots, bit for bit)."""
     guess = np.empty(0) if phi_guess is None else np.ascontiguousarray(phi_guess, dtype=float)
+    uip = np.zeros(r.size) if uip is None else np.ascontiguousarray(np.broadcast_to(uip, r.shape), dtype=float)
     fd, cf, ix = polar_arguments(polar, chord, viscosity, speed_of_sound)
     fn = _compiled[1] if r.size > PARALLEL_ABOVE else _compiled[0]
-    return fn(r, chord, pitch, ux, ut, float(blades), float(radius), float(hub_radius),
+    return fn(r, chord, pitch, ux, ut, uip, float(blades), float(radius), float(hub_radius),
               bool(tip_loss), bool(hub_loss), fd, cf, ix, float(xtol), int(maxiter), guess)

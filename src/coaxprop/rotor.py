@@ -22,6 +22,9 @@ class Rotor:
     azimuths: number of azimuth positions, or None to choose (1 where the inflow is axisymmetric)
     mount: position and axis on the vehicle
     tip_loss, hub_loss: apply Prandtl's tip and hub loss factors
+    momentum: "glauert" (the freestream's in-plane speed counts in the momentum mass flux, Glauert's
+        forward-flight momentum theory; bemt.py) or "axial" (only the axial velocity, as METHOD.md
+        section 2 and the seed write it); the two agree in axial flow
     """
 
     name: str
@@ -34,6 +37,7 @@ class Rotor:
     mount: Mount = field(default_factory=Mount)
     tip_loss: bool = True
     hub_loss: bool = True
+    momentum: str = "glauert"
 
     @property
     def omega(self) -> float:

@@ -117,6 +117,15 @@ def integrate(blade: Blade, psi, dT, dQ, rotation_sign: int):
     return thrust, torque, np.array([fx, fy]), np.array([mx, my])
 
 
+def momentum_inplane_speed(rotor: Rotor, freestream):
+    """U_p [m/s], the in-plane speed of the uniform freestream (rotor axes, shape (..., 3)) that
+    counts in the momentum mass flux (bemt.py, Glauert); 0 where rotor.momentum is "axial"."""
+    v = np.asarray(freestream, dtype=float)
+    if rotor.momentum == "axial":
+        return np.zeros(v.shape[:-1])
+    return np.hypot(v[..., 0], v[..., 1])
+
+
 def one_azimuth_refused(rotor: Rotor, where: str = "") -> CaseError:
     """The refusal of azimuths = 1 set by hand where the inflow varies around the disk."""
     return CaseError(f"rotor.{rotor.name}.azimuths", f"one azimuth position cannot represent this inflow, which "
@@ -140,11 +149,13 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
     psi = azimuths(n_az)
     ux, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval)
     ut = rotor.omega * blade.r[None, :] + uth
+    v0 = freestream_in_rotor_axes(state, rotor.mount)
     p = Sections(r=blade.r, chord=blade.chord, pitch=blade.twist + rotor.collective, ux=ux, ut=ut,
                  blades=blade.blades, radius=blade.radius, hub_radius=blade.hub_radius,
                  polar=rotor.polar, density=environment.density, viscosity=environment.viscosity,
                  speed_of_sound=environment.speed_of_sound, tip_loss=rotor.tip_loss,
-                 hub_loss=rotor.hub_loss, ur=ur, sweep=0.0 if blade.sweep is None else blade.sweep)
+                 hub_loss=rotor.hub_loss, ur=ur, sweep=0.0 if blade.sweep is None else blade.sweep,
+                 uip=momentum_inplane_speed(rotor, v0))
     phi_guess = guess.elements.phi if guess is not None else None
     el = solve_sections(p, xtol=xtol, phi_guess=phi_guess)
     require_converged(el, f"rotor {rotor.name}", blade.r[None, :])
@@ -152,7 +163,7 @@ def solve(rotor: Rotor, state: FlightState = FlightState(), environment: Environ
     return RotorSolution(rotor=rotor, environment=environment, blade=blade, psi=psi, elements=el,
                          ux=ux, ut=ut, ur=ur, thrust=thrust, torque=torque,
                          power=torque * rotor.omega, hub_force=force, hub_moment=moment,
-                         freestream=freestream_in_rotor_axes(state, rotor.mount))
+                         freestream=v0)
 
 
 @dataclass(frozen=True)
@@ -222,7 +233,8 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
                  polar=rotor.polar, density=environment.density,
                  viscosity=environment.viscosity, speed_of_sound=environment.speed_of_sound,
                  tip_loss=rotor.tip_loss, hub_loss=rotor.hub_loss, ur=ur,
-                 sweep=0.0 if blade.sweep is None else blade.sweep)  # as solve: swept sections see U_r
+                 sweep=0.0 if blade.sweep is None else blade.sweep,  # as solve: swept sections see U_r
+                 uip=momentum_inplane_speed(rotor, v0)[:, None, None])
     el = solve_sections(p, xtol=xtol)
     wr = trapezoid_weights(blade.r)
     thrust = (el.dT @ wr).mean(axis=-1)
