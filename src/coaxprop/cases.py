@@ -193,7 +193,8 @@ def parse_geometry(t: Table, blades: int, radius: float, hub: float, base_dir: s
             i = int(np.argmax(np.abs(sweep) >= MAX_SWEEP_DEG))
             raise CaseError(s.key("sweep_deg"), f"sweep must lie within +-{MAX_SWEEP_DEG:g} deg, section {i} "
                                                 f"(got {sweep[i]:g})")
-        r, chord = r * scale, chord * scale
+        with np.errstate(over="ignore"):  # an absurd radius times r_R overflows to inf: refused below
+            r, chord = r * scale, chord * scale
     else:
         path = t.string("geometry_file")
         full = resolve_geometry_path(path, base_dir, t.key("geometry_file"))
