@@ -537,3 +537,15 @@ def test_per_point_sweep_rows_carry_the_coaxial_warnings(coaxial, tmp_path):
     table = read_table(str(out))
     assert "below the range the wake model was built for" in table["warnings"][0]  # 0.2 m = 0.05 R
     assert "below the range" not in table["warnings"][1]  # 0.7 m = 0.18 R
+
+
+def test_a_csv_from_before_the_warnings_column_is_refused_with_the_reason(single, tmp_path, capsys):
+    out = tmp_path / "old.csv"
+    plan = make_plan(single, {"flight.velocity_m_s": (0.0, 5.0, 2)})
+    old_header = ",".join(plan.columns[:-1]) + "\n"  # the columns before `warnings` was added
+    out.write_text(old_header + "0.0,1," + ",".join(["1.0"] * (len(plan.columns) - 5)) + ",0,\n")
+    before = out.read_text()
+    assert main(["sweep", single, "--vary", "flight.velocity_m_s=0:5:2", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --out: ") and "before sweeps had a warnings column" in err
+    assert out.read_text() == before  # left alone

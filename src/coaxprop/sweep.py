@@ -650,7 +650,10 @@ class ResultsFile:
         head = os.pread(self.fd, min(size, len(hb)), 0)
         # nothing is changed in a file that is not this sweep's
         if (good == 0 and not hb.startswith(head)) or (good > 0 and head != hb):
-            first = head.split(b"\n")[0].decode("utf-8", "replace")
+            first = os.pread(self.fd, min(size, 65536), 0).split(b"\n")[0].decode("utf-8", "replace")
+            if first + ",warnings\n" == header:
+                raise CaseError("--out", f"{self.path} was written by an earlier coaxprop, before sweeps had a "
+                                f"warnings column, and cannot be continued by this one; give another --out")
             raise CaseError("--out", f"{self.path} holds something else than this sweep (its first line "
                             f"differs: {first[:80]!r}); give another --out or remove the file")
         if good < size:
