@@ -241,7 +241,8 @@ def solve_batch(rotor: Rotor, state: FlightState = FlightState(), environment: E
     torque = (el.dQ @ wr).mean(axis=-1)
     ok = el.converged.all(axis=(-2, -1))
     thrust, torque = np.where(ok, thrust, np.nan), np.where(ok, torque, np.nan)
+    states = point_states(rotor.polar, thrust, v0, el)
     return BatchSolution(rotor=rotor, environment=environment, rpm=rpm, collective=collective, velocity=velocity,
                          inflow_angle=angle, thrust=thrust, torque=torque, power=torque * omega,
-                         converged=ok, azimuths=n_az, section_mach_max=el.mach.max(axis=(-2, -1)), freestream=v0,
-                         states=point_states(rotor.polar, thrust, v0, el))
+                         converged=ok, azimuths=n_az, section_mach_max=states["mach_max"], freestream=v0,
+                         states=states)

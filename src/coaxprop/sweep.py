@@ -423,25 +423,13 @@ def _batch_warnings(rotor, environment, b, warnings: list) -> None:
     """Append each point's validity warnings (the words solve uses, validity.rotor_warnings) to the
     lists warnings[j]; only the points where a rule may fire are worded one by one. Supersonic
     points are refused, not warned (_solve_batched)."""
-    from .validity import (MACH_REFUSE, TURBULENT_WAKE_WARNING, VORTEX_RING_DESCENT, PointState,
-                           mach_warning_limit, rotor_warnings)
+    from .validity import MACH_REFUSE, may_warn, point_state, rotor_warnings
 
     n = len(warnings)
     st = {k: np.broadcast_to(v, (n,) + np.shape(v)[1:]) for k, v in b.states.items()}
-    v0 = st["freestream"]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        v_h = np.sqrt(st["thrust"] / (2.0 * environment.density * np.pi * rotor.radius ** 2))
-        descent = -v0[:, 2] / v_h
-    lo, hi = VORTEX_RING_DESCENT
-    mach = st["mach_max"]
-    candidate = ((st["turbulent_share"] > TURBULENT_WAKE_WARNING) | (st["reynolds_outside"] > 0.0)
-                 | (mach > mach_warning_limit(rotor.polar)) | ((descent >= lo) & (descent <= hi)))
-    for j in np.flatnonzero(candidate & np.isfinite(st["thrust"]) & (mach <= MACH_REFUSE)):
-        p = PointState(thrust=float(st["thrust"][j]), freestream=tuple(float(x) for x in v0[j]),
-                       turbulent_share=float(st["turbulent_share"][j]), mach_max=float(mach[j]),
-                       reynolds_min=float(st["reynolds_min"][j]), reynolds_max=float(st["reynolds_max"][j]),
-                       reynolds_outside=float(st["reynolds_outside"][j]))
-        warnings[j] += rotor_warnings(rotor, environment, p)
+    fire = may_warn(rotor, environment, st) & np.isfinite(st["thrust"]) & (st["mach_max"] <= MACH_REFUSE)
+    for j in np.flatnonzero(fire):
+        warnings[j] += rotor_warnings(rotor, environment, point_state(st, j))
 
 
 def _solve_batched(plan: Plan, points, values) -> BlockResult:

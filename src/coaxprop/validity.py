@@ -128,8 +128,25 @@ def point_states(polar, thrust, freestream, elements, axes=(-2, -1)) -> dict:
                 reynolds_max=np.max(re, axis=axes), reynolds_outside=outside)
 
 
+def point_state(states: dict, j=()) -> PointState:
+    """The PointState of point j of point_states' arrays (j = (): the arrays of one point)."""
+    return PointState(**{k: (tuple(float(x) for x in np.asarray(v)[j]) if k == "freestream" else float(np.asarray(v)[j]))
+                         for k, v in states.items()})
+
+
+def may_warn(rotor, environment, states: dict) -> np.ndarray:
+    """Per point of point_states' arrays, whether a rule of rotor_warnings can fire there: the same
+    thresholds, vectorised, so that a batch words only those points (supersonic ones included)."""
+    v0 = np.asarray(states["freestream"], dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_h = np.sqrt(states["thrust"] / (2.0 * environment.density * np.pi * rotor.radius ** 2))
+        descent = -v0[..., 2] / v_h
+    lo, hi = VORTEX_RING_DESCENT
+    return ((states["turbulent_share"] > TURBULENT_WAKE_WARNING) | (states["reynolds_outside"] > 0.0)
+            | (states["mach_max"] > mach_warning_limit(rotor.polar)) | ((descent >= lo) & (descent <= hi)))
+
+
 def validity_warnings(s) -> list[str]:
     """rotor_warnings of a solved rotor."""
     f = point_states(s.rotor.polar, s.thrust, np.asarray(s.freestream, dtype=float), s.elements, axes=None)
-    p = PointState(**{k: (tuple(float(x) for x in v) if k == "freestream" else float(v)) for k, v in f.items()})
-    return rotor_warnings(s.rotor, s.environment, p)
+    return rotor_warnings(s.rotor, s.environment, point_state(f))
