@@ -1,0 +1,223 @@
+"""The free vortex wake: trailer markers moved by the local velocity until the wake is a stream
+surface of its own field, steady in the rotating frame (hover and axial climb).
+
+In the frame turning with the blades the periodic wake is steady, and each trailer is a streamline of
+the relative flow; with the wake age zeta = Omega t as the parameter along it (Bagai & Leishman 1995,
+the steady limit of their wake equation dr/dpsi + dr/dzeta = V / Omega):
+
+    dr/dzeta = v_r / Omega,   d(psi)/dzeta = -1 + v_psi / (Omega r),   dz/dzeta = (U_z + v_z) / Omega
+
+(psi the marker's azimuth from its blade in the direction of rotation, z downstream, U_z the climb
+speed, v the velocity of every wake and bound vortex at the marker by Biot-Savart, wake.py). Each sweep
+evaluates v at all markers of the current geometry (one compiled Biot-Savart call per wake, no loop over
+segments), integrates the three rates from the release point (fixed on the lifting line) along the wake
+age with the trapezoidal rule, x_j+1 = x_j + dzeta (f_j + f_j+1) / 2, and moves every marker a
+fraction `relaxation` of the way to the new path (an under-relaxed Jacobi iteration; Bagai &
+Leishman's pseudo-implicit predictor-corrector averages the same two-point velocities, but its
+predictor-corrector pair is not built: the under-relaxed sweep is simpler and converges here in a few
+dozen sweeps).
+
+The trailers outboard of the bound circulation's outermost peak (the tip vortex's vorticity,
+geometry.py) are treated as one rolled-up vortex: they move with their strength-weighted mean
+velocity (in which their mutual induction cancels, as for point vortices) and keep the prescribed
+wake's arrangement r_k = r_v(zeta) r_k,0 / r_v,0 about their centroid r_v, at its azimuth and depth;
+inboard trailers move each with its own velocity. Beyond the last marker each trailer is closed by
+the prescribed wake's semi-infinite cylinder, with the radius of its last marker and the pitch of its
+last turn.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+
+from coaxprop.coupling.vortex.core_model import core_radius
+from coaxprop.coupling.vortex.geometry import trailer_paths
+from coaxprop.coupling.vortex.wake import RotorWake
+
+
+@dataclass(frozen=True)
+class FreeNumerics:
+    """relaxation: fraction of the way each sweep moves a marker to its new path; tolerance: RMS marker
+    displacement per sweep over R at which the geometry has converged (the loads: CT to tolerance / 10);
+    sweeps: the largest number of sweeps."""
+
+    relaxation: float = 0.5
+    tolerance: float = 1e-4
+    sweeps: int = 150
+
+
+@dataclass(frozen=True)
+class Markers:
+    """Trailer markers of blade 0 at the wake ages of RotorWake.ages(), (n_t, n_a) each: radius r [m],
+    azimuth psi [rad] from the blade in its direction of rotation (-zeta in a rigid wake) and depth z [m]
+    below the rotor's plane."""
+
+    r: np.ndarray
+    psi: np.ndarray
+    z: np.ndarray
+
+
+@dataclass(frozen=True)
+class FreeRotorWake(RotorWake):
+    """A RotorWake whose trailers run through free markers instead of Landgrebe's paths."""
+
+    markers: Markers | None = None
+    blob_cores: bool = False  # release cores of core_radius_c tip chords, not capped by the panels (marker velocities)
+
+    def release_cores(self) -> np.ndarray:
+        if self.blob_cores:
+            return np.full(self.rb.size, self.numerics.core_radius_c * self.tip_chord)
+        return super().release_cores()
+
+    def trailer_segments(self):
+        m = self._markers()
+        age = self.ages()
+        az = self.blade_azimuths[:, None, None] + m.psi[None]
+        x = self._xyz(m.r[None], az, m.z[None])
+        rc = core_radius(age[None, :-1], self.release_cores()[:, None], self.gamma_core, self.nu, self.omega)
+        return x[..., :-1, :], x[..., 1:, :], rc
+
+    def influence(self, points) -> np.ndarray:
+        """RotorWake.influence with the closing cylinders' radial velocity added (the free markers near the
+        wake's end would otherwise feel the end of a truncated helix, which spreads outward)."""
+        points = np.asarray(points, dtype=float)
+        out = super().influence(points)
+        n = self.rb.size - 1
+        shed = np.zeros((n + 1, n))  # trailer b carries Gamma_b-1 - Gamma_b (wake.py)
+        shed[1:, :][np.arange(n), np.arange(n)] += 1.0
+        shed[np.arange(n), np.arange(n)] -= 1.0
+        radial = self._far_wake_radial(points) @ shed  # (n_p, n)
+        rho = np.maximum(np.hypot(points[:, 0], points[:, 1]), 1e-12)
+        out[:, 0, :] += -self.s * radial * (points[:, 0] / rho)[:, None]
+        out[:, 1, :] += -self.s * radial * (points[:, 1] / rho)[:, None]
+        return out
+
+    def far_end(self):
+        """Radius [m], plane [m] (downstream, absolute) and pitch per revolution [m] of each trailer's
+        closing cylinder: its last marker's radius and depth, its last turn's descent."""
+        m = self._markers()
+        per_turn = self.numerics.per_turn
+        back = min(per_turn, m.z.shape[1] - 1)
+        pitch = (m.z[:, -1] - m.z[:, -1 - back]) * per_turn / back
+        return m.r[:, -1], self.z0 + m.z[:, -1], pitch
+
+    def _far_wake(self, points) -> np.ndarray:
+        """Axial velocity (n_p, n_t) of the closing cylinders per unit trailer strength (wake.py's form)."""
+        from coaxprop.coupling.coaxial.wake import vortex_cylinder_axial  # as wake.py: scipy on first use
+
+        a, z_end, pitch = self.far_end()
+        ok = (pitch > 0.0) & (a > 0.0)
+        a_safe = np.where(ok, a, 1.0)
+        gamma = np.where(ok, self.shape.blades / np.where(ok, pitch, 1.0), 0.0)
+        rho = np.hypot(points[:, 0], points[:, 1])[:, None]
+        h = z_end[None, :] - points[:, 2][:, None]
+        g = vortex_cylinder_axial(rho / a_safe[None, :], np.maximum(h, 0.0) / a_safe[None, :])
+        return -self.s * 0.5 * gamma[None, :] * g * ok[None, :]
+
+    def _far_wake_radial(self, points) -> np.ndarray:
+        """Radial velocity (n_p, n_t) of the closing cylinders per unit tangential vorticity Nb / P (the
+        sign -s applied by the caller), Branlard & Gaunaa's (2014) closed form for a semi-infinite cylinder
+        of radius a starting at z_e:
+
+            u_r = -(1 / (2 pi)) sqrt(a / rho) ((2 - k^2) / k K(k^2) - 2 E(k^2) / k),
+            k^2 = 4 rho a / ((rho + a)^2 + (z - z_e)^2)
+
+        (checked against Biot-Savart over a stack of rings in tests/coupling/test_free_wake.py)."""
+        from scipy import special  # as wake.py
+
+        a, z_end, pitch = self.far_end()
+        ok = (pitch > 0.0) & (a > 0.0)
+        gamma = np.where(ok, self.shape.blades / np.where(ok, pitch, 1.0), 0.0)
+        rho = np.maximum(np.hypot(points[:, 0], points[:, 1]), 1e-9 * self.radius)[:, None]
+        dz = points[:, 2][:, None] - z_end[None, :]
+        k2 = np.minimum(4.0 * rho * a[None, :] / ((rho + a[None, :]) ** 2 + dz * dz), 1.0 - 1e-15)
+        k = np.sqrt(k2)
+        u = -(np.sqrt(a[None, :] / rho) * ((2.0 - k2) / k * special.ellipk(k2) - 2.0 / k * special.ellipe(k2))
+              / (2.0 * np.pi))
+        return u * gamma[None, :] * ok[None, :]
+
+    def _markers(self) -> Markers:
+        if self.markers is None:
+            return prescribed_markers(self)
+        return self.markers
+
+
+def prescribed_markers(wake: RotorWake) -> Markers:
+    """The markers on a prescribed wake's paths (geometry.trailer_paths): the free wake's start."""
+    age = wake.ages()
+    r, z, _ = trailer_paths(wake.rb, wake.radius, wake.shape, age)
+    return Markers(r=r, psi=np.broadcast_to(-age, r.shape).copy(), z=z)
+
+
+def freed(wake: RotorWake) -> FreeRotorWake:
+    """The prescribed wake as a FreeRotorWake with markers on its paths."""
+    if isinstance(wake, FreeRotorWake):
+        return wake
+    kw = {f.name: getattr(wake, f.name) for f in fields(RotorWake)}
+    return FreeRotorWake(**kw, markers=prescribed_markers(wake))
+
+
+def tip_trailers(wake: RotorWake, r_peak: float) -> np.ndarray:
+    """Which trailers (n_t,) form the rolled-up tip vortex: those released outboard of r_peak [m] (at least
+    the tip's)."""
+    tip = np.asarray(wake.rb) > r_peak
+    tip[-1] = True
+    return tip
+
+
+def marker_points(wake: FreeRotorWake, which) -> np.ndarray:
+    """Cartesian positions (n_which * n_a, 3) [m] of blade 0's markers on the trailers `which` (mask)."""
+    m = wake._markers()
+    return wake._xyz(m.r[which], wake.psi0 + m.psi[which], m.z[which]).reshape(-1, 3)
+
+
+def velocity_at(source: RotorWake, gamma, points, shifts=(0.0,)) -> np.ndarray:
+    """Velocity (n_p, 3) [m/s] of a wake (trailers, far-wake cylinders and bound vortices) with panel
+    circulations gamma at points, the mean over its blades turned by `shifts` [rad] (the relative phases
+    of a pair whose phase sweeps, induction.phase_azimuths less the blade's own azimuth)."""
+    g = np.asarray(gamma, dtype=float)
+    total = np.zeros((np.shape(points)[0], 3))
+    blob = replace(source, blob_cores=True) if isinstance(source, FreeRotorWake) else source
+    for d in shifts:
+        w = blob if d == 0.0 else replace(blob, psi0=blob.psi0 + d)
+        total += w.influence(points) @ g
+    return total / len(shifts)
+
+
+def sweep(wake: FreeRotorWake, velocity, climb: float, strength, tip, relaxation: float) -> tuple[FreeRotorWake, float]:
+    """One relaxation sweep (module docstring): the tip vortex's new path from the velocities
+    (n_tip * n_a, 3) [m/s] at its trailers' current markers (tip: the mask of tip_trailers), integrated
+    along the wake age, and the markers moved a fraction `relaxation` of the way; strength (n_t,)
+    [m^2/s] the trailers' circulations. Returns the wake and the RMS displacement [m] of the tip
+    vortex's markers."""
+    m = wake._markers()
+    age = wake.ages()
+    v = np.array(velocity, dtype=float).reshape(int(np.sum(tip)), age.size, 3)
+    v[:, -1] = v[:, -2]  # the last marker sits on its closing cylinder's edge, where the cylinder's field is singular
+    r, psi = m.r[tip], m.psi[tip]
+    az = wake.psi0 + psi
+    c, sn, s = np.cos(az), np.sin(az), wake.s
+    v_r = c * v[..., 0] + s * sn * v[..., 1]
+    v_psi = -sn * v[..., 0] + s * c * v[..., 1]
+    w = np.abs(np.asarray(strength, dtype=float))[tip]
+    w = w / w.sum() if w.sum() > 0.0 else np.full(w.size, 1.0 / w.size)
+    rates = np.stack([w @ v_r, w @ (-1.0 + v_psi / (wake.omega * np.maximum(r, 1e-6 * wake.radius))),
+                      w @ (climb + v[..., 2])]) / np.array([[wake.omega], [1.0], [wake.omega]])  # (3, n_a)
+    rigid = age > age[-1] - 2.0 * math.pi + 1e-9  # the last turn keeps the last free marker's rates
+    if rigid.any() and not rigid.all():
+        rates[:, rigid] = rates[:, ~rigid][:, -1:]
+    rb = np.asarray(wake.rb)
+    r_v0 = float(w @ rb[tip])
+    steps = 0.5 * (rates[:, 1:] + rates[:, :-1]) * np.diff(age)
+    centroid = np.array([r_v0, 0.0, 0.0])[:, None] + np.concatenate([np.zeros((3, 1)), np.cumsum(steps, 1)], 1)
+    contraction = centroid[0] / r_v0
+    sheet = prescribed_markers(wake)  # inboard: the prescribed descent and azimuth, the tip vortex's contraction
+    path = np.stack([contraction[None, :] * rb[:, None], np.where(tip[:, None], centroid[1], sheet.psi),
+                     np.where(tip[:, None], centroid[2], sheet.z)])
+    old = np.stack([m.r, m.psi, m.z])
+    new = old + relaxation * (path - old)
+    move = np.stack([new[0] - old[0], m.r * (new[1] - old[1]), new[2] - old[2]])[:, tip, 1:]
+    rms = float(np.sqrt(np.mean(np.sum(move**2, axis=0))))
+    return replace(wake, markers=Markers(r=new[0], psi=new[1], z=new[2])), rms
