@@ -31,6 +31,7 @@ from coaxprop.coupling.coaxial.options import (
     SWIRL,
     TRIM_BY,
     TRIMS,
+    WAKES,
     CoaxialOptions,
 )
 from coaxprop.errors import CaseError
@@ -440,7 +441,7 @@ class CoaxialCase:
 
 
 VORTEX_KEYS = ("index_angle_deg", "wake_turns", "wake_segments_per_turn", "core_radius_c", "wake_phases",
-               "vortex_panels")
+               "vortex_panels", "wake")
 
 
 def vortex_wake_options(t: Table) -> dict:
@@ -459,7 +460,8 @@ def vortex_wake_options(t: Table) -> dict:
             "wake_segments_per_turn": t.integer("wake_segments_per_turn", 36, ge=8, le=360),
             "core_radius_c": t.number("core_radius_c", 0.1, gt=0.0, le=1.0),
             "wake_phases": t.integer("wake_phases", 8, ge=1, le=64),
-            "vortex_panels": t.integer("vortex_panels", 30, ge=4, le=200)}
+            "vortex_panels": t.integer("vortex_panels", 30, ge=4, le=200),
+            "wake": t.string("wake", "prescribed", choices=WAKES)}
 
 
 def parse_coaxial(t: Table, names: set) -> CoaxialCase:

@@ -91,10 +91,14 @@ def solve_parsed(case: Case) -> CaseSolution:
         by_name = {r.name: r for r in case.rotors}
         up, low = by_name[case.coaxial.upper], by_name[case.coaxial.lower]
         options = coaxial_options(case, up)
-        if options.interference == "vortex_wake":  # imported here: its Biot-Savart kernel loads Numba
+        if options.interference == "vortex_wake" and options.wake == "free":  # imported here: Numba, as below
+            from coaxprop.coupling.vortex.free_coaxial import solve_free_coaxial
+
+            pair: CoaxialSolution = solve_free_coaxial(up, low, options, case.flight, case.environment)
+        elif options.interference == "vortex_wake":  # imported here: its Biot-Savart kernel loads Numba
             from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
 
-            pair: CoaxialSolution = solve_vortex_coaxial(up, low, options, case.flight, case.environment)
+            pair = solve_vortex_coaxial(up, low, options, case.flight, case.environment)
         else:
             pair = solve_coaxial(up, low, options, case.flight, case.environment)
         solved[up.name], solved[low.name] = pair.upper, pair.lower

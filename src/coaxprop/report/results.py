@@ -208,7 +208,7 @@ def vortex_wake_result(c) -> dict:
             "phase": "index angle (steady co-rotating pair)" if c.index_angle is not None
             else f"averaged over {o.wake_phases} relative phases",
             "vortex_wake": {"turns": o.wake_turns, "segments_per_turn": o.wake_segments_per_turn,
-                            "core_radius_c": o.core_radius_c, "panels": o.vortex_panels,
+                            "core_radius_c": o.core_radius_c, "panels": o.vortex_panels, "wake": o.wake,
                             "upper_r_R": (g["upper_r_m"] / c.upper.rotor.radius).tolist(),
                             "upper_gamma_m2_s": g["upper"].tolist(),
                             "lower_r_R": (g["lower_r_m"] / c.lower.rotor.radius).tolist(),

@@ -12,12 +12,24 @@ import numpy as np
 
 from coaxprop.core.inflow import Environment, FlightState
 from coaxprop.core.rotor import Rotor
-from coaxprop.coupling.vortex.free_wake import (FreeNumerics, FreeRotorWake, freed, marker_points, sweep,
-                                                 tip_trailers, velocity_at)
+from coaxprop.coupling.vortex.free_wake import (
+    FreeNumerics,
+    FreeRotorWake,
+    freed,
+    marker_points,
+    sweep,
+    tip_trailers,
+    velocity_at,
+)
 from coaxprop.coupling.vortex.induction import influence_on
 from coaxprop.coupling.vortex.lifting_line import solve_circulation, totals
-from coaxprop.coupling.vortex.rotor import (VortexRotorSolution, axial_speed, outer_peak, rotor_solution,
-                                            solve_vortex_rotor)
+from coaxprop.coupling.vortex.rotor import (
+    VortexRotorSolution,
+    axial_speed,
+    outer_peak,
+    rotor_solution,
+    solve_vortex_rotor,
+)
 from coaxprop.coupling.vortex.wake import WakeNumerics
 from coaxprop.errors import ConvergenceError
 
@@ -69,8 +81,8 @@ def solve_free_rotor(rotor: Rotor, state: FlightState = FlightState(), environme
     base = [(np.full(blade.r.size, climb), rotor.omega * blade.r)]
     thrust = start.solution.thrust
     history: list[float] = []
+    tip = tip_trailers(wake, outer_peak(blade.r, gamma))  # set once: a trailer switching sides would jump
     for it in range(1, free.sweeps + 1):
-        tip = tip_trailers(wake, outer_peak(blade.r, gamma))
         v = velocity_at(wake, gamma, marker_points(wake, tip))
         wake, rms = sweep(wake, v, climb, trailer_strengths(gamma), tip, free.relaxation)
         g = influence_on(wake, blade, rotor.rotation_sign, 0.0, [0.0])

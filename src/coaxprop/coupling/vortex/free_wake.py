@@ -173,6 +173,39 @@ def marker_points(wake: FreeRotorWake, which) -> np.ndarray:
     return wake._xyz(m.r[which], wake.psi0 + m.psi[which], m.z[which]).reshape(-1, 3)
 
 
+def extended(wake: FreeRotorWake, turns: float) -> FreeRotorWake:
+    """The wake carried `turns` more revolutions along its last turn's radius and pitch (a rigid helix),
+    its closing cylinders starting that much further down: another rotor's markers near a cylinder's
+    start edge would see its sheet's jump in axial velocity, which a helix of cored vortices smooths."""
+    m = wake._markers()
+    per_turn = wake.numerics.per_turn
+    extra = int(round(turns * per_turn))
+    if extra <= 0:
+        return wake
+    back = min(per_turn, m.z.shape[1] - 1)
+    rate = (m.z[:, -1] - m.z[:, -1 - back]) / (2.0 * math.pi * back / per_turn)  # per radian of age
+    d = 2.0 * math.pi * np.arange(1, extra + 1) / per_turn
+    markers = Markers(r=np.concatenate([m.r, np.repeat(m.r[:, -1:], extra, 1)], 1),
+                      psi=np.concatenate([m.psi, m.psi[:, -1:] - d[None, :]], 1),
+                      z=np.concatenate([m.z, m.z[:, -1:] + rate[:, None] * d[None, :]], 1))
+    numerics = replace(wake.numerics, turns=wake.numerics.turns + extra / per_turn)
+    return replace(wake, markers=markers, numerics=numerics)
+
+
+def tip_weights(strength, tip) -> np.ndarray:
+    """The tip vortex's trailers' shares of its circulation (n_tip,), summing to 1."""
+    w = np.abs(np.asarray(strength, dtype=float))[tip]
+    return w / w.sum() if w.sum() > 0.0 else np.full(w.size, 1.0 / w.size)
+
+
+def centroid_points(wake: FreeRotorWake, tip, strength) -> np.ndarray:
+    """Cartesian positions (n_a, 3) [m] of the tip vortex's centroid (its trailers' strength-weighted mean
+    radius, at their common azimuth and depth), where another rotor's wake is evaluated."""
+    m = wake._markers()
+    w = tip_weights(strength, tip)
+    return wake._xyz(w @ m.r[tip], wake.psi0 + m.psi[tip][-1], m.z[tip][-1])
+
+
 def velocity_at(source: RotorWake, gamma, points, shifts=(0.0,)) -> np.ndarray:
     """Velocity (n_p, 3) [m/s] of a wake (trailers, far-wake cylinders and bound vortices) with panel
     circulations gamma at points, the mean over its blades turned by `shifts` [rad] (the relative phases
@@ -186,23 +219,26 @@ def velocity_at(source: RotorWake, gamma, points, shifts=(0.0,)) -> np.ndarray:
     return total / len(shifts)
 
 
-def sweep(wake: FreeRotorWake, velocity, climb: float, strength, tip, relaxation: float) -> tuple[FreeRotorWake, float]:
+def sweep(wake: FreeRotorWake, velocity, climb: float, strength, tip, relaxation: float,
+          external=None) -> tuple[FreeRotorWake, float]:
     """One relaxation sweep (module docstring): the tip vortex's new path from the velocities
-    (n_tip * n_a, 3) [m/s] at its trailers' current markers (tip: the mask of tip_trailers), integrated
+    (n_tip * n_a, 3) [m/s] at its trailers' current markers (tip: the mask of tip_trailers), plus
+    `external` (n_a, 3) [m/s] at its centroid (centroid_points; another rotor's wake), integrated
     along the wake age, and the markers moved a fraction `relaxation` of the way; strength (n_t,)
     [m^2/s] the trailers' circulations. Returns the wake and the RMS displacement [m] of the tip
     vortex's markers."""
     m = wake._markers()
     age = wake.ages()
-    v = np.array(velocity, dtype=float).reshape(int(np.sum(tip)), age.size, 3)
+    v = np.array(velocity, dtype=float).reshape(-1, age.size, 3)  # (n_tip or 1, n_a, 3)
+    if external is not None:
+        v = v + np.asarray(external, dtype=float)[None, :, :]
     v[:, -1] = v[:, -2]  # the last marker sits on its closing cylinder's edge, where the cylinder's field is singular
     r, psi = m.r[tip], m.psi[tip]
     az = wake.psi0 + psi
     c, sn, s = np.cos(az), np.sin(az), wake.s
     v_r = c * v[..., 0] + s * sn * v[..., 1]
     v_psi = -sn * v[..., 0] + s * c * v[..., 1]
-    w = np.abs(np.asarray(strength, dtype=float))[tip]
-    w = w / w.sum() if w.sum() > 0.0 else np.full(w.size, 1.0 / w.size)
+    w = tip_weights(strength, tip)
     rates = np.stack([w @ v_r, w @ (-1.0 + v_psi / (wake.omega * np.maximum(r, 1e-6 * wake.radius))),
                       w @ (climb + v[..., 2])]) / np.array([[wake.omega], [1.0], [wake.omega]])  # (3, n_a)
     rigid = age > age[-1] - 2.0 * math.pi + 1e-9  # the last turn keeps the last free marker's rates
