@@ -61,7 +61,7 @@ class CoaxialOptions:
     core_radius_c: float = 0.1  # vortex wake: core radius at release over the tip chord
     wake_phases: int = 8  # vortex wake: relative phases averaged where the pair's phase sweeps
     vortex_panels: int = 30  # vortex wake: lifting-line panels per blade
-    wake: str = "prescribed"  # vortex wake: "prescribed" | "free" (the tip vortices relaxed, coupling/vortex/free_wake.py)
+    wake: str = "prescribed"  # vortex wake: "prescribed" | "free" (tip vortices relaxed, vortex/free_wake.py)
 
 
 @dataclass(frozen=True)

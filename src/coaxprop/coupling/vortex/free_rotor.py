@@ -37,9 +37,10 @@ from coaxprop.errors import ConvergenceError
 @dataclass(frozen=True)
 class FreeRotorSolution(VortexRotorSolution):
     """A VortexRotorSolution in a free wake (wake: its FreeRotorWake), with the RMS marker displacement
-    [m] of each sweep."""
+    [m] of each sweep and the mask of the trailers that form the tip vortex (free_wake.tip_trailers)."""
 
     displacement: tuple = ()
+    tip: np.ndarray | None = None
 
 
 def trailer_strengths(gamma) -> np.ndarray:
@@ -95,7 +96,7 @@ def solve_free_rotor(rotor: Rotor, state: FlightState = FlightState(), environme
         if rms <= free.tolerance * rotor.radius and settled:
             sol = rotor_solution(rotor, environment, blade, el, base[0], thrust, torque, np.array([0.0, 0.0, climb]))
             return FreeRotorSolution(solution=sol, blade=blade, wake=wake, gamma=gamma,
-                                     iterations=start.iterations + it, displacement=tuple(history))
+                                     iterations=start.iterations + it, displacement=tuple(history), tip=tip)
         if not math.isfinite(rms):
             break
     raise ConvergenceError(f"free vortex wake: rotor {rotor.name}'s markers did not settle in {free.sweeps} sweeps "

@@ -118,30 +118,37 @@ class FreeRotorWake(RotorWake):
 
     def _far_wake_radial(self, points) -> np.ndarray:
         """Radial velocity (n_p, n_t) of the closing cylinders per unit tangential vorticity Nb / P (the
-        sign -s applied by the caller), Branlard & Gaunaa's (2014) closed form for a semi-infinite cylinder
-        of radius a starting at z_e:
-
-            u_r = -(1 / (2 pi)) sqrt(a / rho) ((2 - k^2) / k K(k^2) - 2 E(k^2) / k),
-            k^2 = 4 rho a / ((rho + a)^2 + (z - z_e)^2)
-
-        (checked against Biot-Savart over a stack of rings in tests/coupling/test_free_wake.py)."""
-        from scipy import special  # as wake.py
-
+        sign -s applied by the caller): cylinder_radial."""
         a, z_end, pitch = self.far_end()
         ok = (pitch > 0.0) & (a > 0.0)
+        a_safe = np.where(ok, a, 1.0)
         gamma = np.where(ok, self.shape.blades / np.where(ok, pitch, 1.0), 0.0)
-        rho = np.maximum(np.hypot(points[:, 0], points[:, 1]), 1e-9 * self.radius)[:, None]
+        rho = np.hypot(points[:, 0], points[:, 1])[:, None]
         dz = points[:, 2][:, None] - z_end[None, :]
-        k2 = np.minimum(4.0 * rho * a[None, :] / ((rho + a[None, :]) ** 2 + dz * dz), 1.0 - 1e-15)
-        k = np.sqrt(k2)
-        u = -(np.sqrt(a[None, :] / rho) * ((2.0 - k2) / k * special.ellipk(k2) - 2.0 / k * special.ellipe(k2))
-              / (2.0 * np.pi))
-        return u * gamma[None, :] * ok[None, :]
+        return cylinder_radial(rho / a_safe[None, :], dz / a_safe[None, :]) * gamma[None, :] * ok[None, :]
 
     def _markers(self) -> Markers:
         if self.markers is None:
             return prescribed_markers(self)
         return self.markers
+
+
+def cylinder_radial(rho_a, dz_a) -> np.ndarray:
+    """Radial velocity over gamma of a semi-infinite vortex cylinder of radius a and tangential vorticity
+    gamma (counter-clockwise about +z) starting at z_e and running to +z, at radius rho_a = rho / a and
+    dz_a = (z - z_e) / a (Branlard & Gaunaa 2014):
+
+        u_r / gamma = -(1 / (2 pi)) sqrt(1 / rho_a) ((2 - k^2) / k K(k^2) - 2 E(k^2) / k),
+        k^2 = 4 rho_a / ((rho_a + 1)^2 + dz_a^2);
+
+    log-singular on the start edge (rho_a = 1, dz_a = 0), where k^2 is capped just below 1."""
+    from scipy import special  # as wake.py: scipy on first use
+
+    rho = np.maximum(np.asarray(rho_a, dtype=float), 1e-9)
+    dz = np.asarray(dz_a, dtype=float)
+    k2 = np.minimum(4.0 * rho / ((rho + 1.0) ** 2 + dz * dz), 1.0 - 1e-15)
+    k = np.sqrt(k2)
+    return -np.sqrt(1.0 / rho) * ((2.0 - k2) / k * special.ellipk(k2) - 2.0 / k * special.ellipe(k2)) / (2.0 * np.pi)
 
 
 def prescribed_markers(wake: RotorWake) -> Markers:

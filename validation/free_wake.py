@@ -1,0 +1,154 @@
+"""The free vortex wake (docs/vortex-wake.md, "The free wake"): Harrington rotor 1 alone in hover at 4, 8
+and 10 deg (free against prescribed, BEMT and Harrington's measured CT-CP; the induced power factor);
+the free tip vortex's contraction and descent against Landgrebe's; the coaxial pair at CT = 0.004,
+torque-balanced (CP, eta_c, where the upper tip vortex crosses the lower plane) against the prescribed
+wake and the momentum model; convergence in segments per turn and turns; the cost.
+
+    python validation/free_wake.py       # writes validation/out/free_wake_*.csv and docs/img/free_wake_*.png
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+
+import numpy as np
+from _common import DATA, pyplot, read_csv
+from vortex_wake import CASES, coefficients, profile_power, save, write
+
+from coaxprop.case.parse import load_case
+from coaxprop.case.solve import coaxial_options
+from coaxprop.core.solver import solve
+from coaxprop.coupling.coaxial.iteration import solve_coaxial
+from coaxprop.coupling.coaxial.metrics import coaxial_metrics
+from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
+from coaxprop.coupling.vortex.free_coaxial import solve_free_coaxial
+from coaxprop.coupling.vortex.free_rotor import solve_free_rotor, trailer_strengths
+from coaxprop.coupling.vortex.free_wake import tip_trailers, tip_weights
+from coaxprop.coupling.vortex.geometry import tip_contraction, tip_descent_rates
+from coaxprop.coupling.vortex.rotor import outer_peak, shape_of, solve_vortex_rotor
+from coaxprop.coupling.vortex.wake import WakeNumerics
+
+
+def kappa(s):
+    """kappa = (CP - CP_profile) / (CT^1.5 / sqrt 2)."""
+    CT, CP = coefficients(s)
+    return (CP - profile_power(s)) / (CT**1.5 / math.sqrt(2.0))
+
+
+def tip_path(f):
+    """The free tip vortex's centroid: wake age [rad], r / R, z / R, and its release radius r_v0 / R."""
+    m, R = f.wake.markers, f.wake.radius
+    tip = tip_trailers(f.wake, outer_peak(f.blade.r, f.gamma))
+    w = tip_weights(trailer_strengths(f.gamma), tip)
+    return f.wake.ages(), (w @ m.r[tip]) / R, m.z[-1] / R, float(w @ f.wake.rb[tip]) / R
+
+
+def single(plt):
+    case = load_case(CASES / "harrington_rotor1_single.toml")
+    d = read_csv(DATA / "harrington_rotor1_single_hover.csv")
+    rows, paths = [], {}
+    for coll in (4, 8, 10):
+        r = case.rotors[0].replace(collective=math.radians(coll))
+        t = time.perf_counter()
+        f = solve_free_rotor(r, case.flight, case.environment)
+        elapsed = time.perf_counter() - t
+        p = solve_vortex_rotor(r, case.flight, case.environment)
+        b = solve(r, case.flight, case.environment)
+        row = dict(collective_deg=coll)
+        for name, s in (("free", f.solution), ("prescribed", p.solution), ("bemt", b)):
+            CT, CP = coefficients(s)
+            meas = float(np.interp(CT, d["CT"], d["CP"])) if CT <= d["CT"][-1] else math.nan
+            row.update({f"CT_{name}": CT, f"CP_{name}": CP, f"CP_measured_at_CT_{name}": meas,
+                        f"kappa_{name}": kappa(s)})
+        row.update(sweeps=len(f.displacement), seconds=elapsed)
+        rows.append(row)
+        paths[coll] = (tip_path(f), p)
+    write("free_wake_single.csv", rows)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(d["CP"] * 1e4, d["CT"] * 1e3, "ko", ms=4, label="Harrington (1951), measured")
+    for name, style in (("free", "g-o"), ("prescribed", "b-s"), ("bemt", "r--^")):
+        ax.plot([x[f"CP_{name}"] * 1e4 for x in rows], [x[f"CT_{name}"] * 1e3 for x in rows], style, ms=4,
+                label={"free": "free vortex wake", "prescribed": "prescribed vortex wake", "bemt": "BEMT"}[name])
+    ax.set_xlabel("CP x 1e4"), ax.set_ylabel("CT x 1e3"), ax.grid(alpha=0.3), ax.legend()
+    ax.set_title("Harrington rotor 1 alone, hover: 4, 8, 10 deg")
+    save(fig, "free_wake_single_ct_cp.png")
+    geometry(plt, case, paths)
+    return rows
+
+
+def geometry(plt, case, paths):
+    """The free tip vortex (its centroid) against Landgrebe's tip vortex at each rotor's free CT."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    rows = []
+    for (coll, ((age, r, z, r0), p)), colour in zip(paths.items(), ("C0", "C1", "C2")):
+        rotor = case.rotors[0].replace(collective=math.radians(coll))
+        CT = coefficients(p.solution)[0]
+        shape = shape_of(rotor, case.environment, p.blade, p.solution.thrust, p.gamma, 0.0, far_wake="landgrebe")
+        s1, s2 = tip_descent_rates(shape)
+        psi_b = math.pi
+        z_l = np.where(age <= psi_b, s1 * age, s1 * psi_b + s2 * (age - psi_b))
+        deg = np.degrees(age)
+        axes[0].plot(deg, r, "-", color=colour, label=f"free, {coll} deg (centroid, released at {r0:.3f} R)")
+        axes[0].plot(deg, tip_contraction(CT, age), "--", color=colour, label=f"Landgrebe, CT {CT:.5f}")
+        axes[1].plot(deg, z, "-", color=colour, label=f"free, {coll} deg")
+        axes[1].plot(deg, z_l, "--", color=colour, label="Landgrebe")
+        for a in (90, 180, 360, 720, 1080):
+            k = int(np.argmin(np.abs(deg - a)))
+            rows.append(dict(collective_deg=coll, age_deg=a, r_R_free=r[k],
+                             r_R_landgrebe=float(tip_contraction(CT, age[k])),
+                             z_R_free=z[k], z_R_landgrebe=float(z_l[k])))
+    axes[0].set_ylabel("tip vortex r / R"), axes[1].set_ylabel("tip vortex z / R (below the disk)")
+    for ax in axes:
+        ax.set_xlabel("wake age, deg"), ax.grid(alpha=0.3), ax.legend(fontsize=7)
+    axes[0].set_title("contraction"), axes[1].set_title("descent")
+    save(fig, "free_wake_tip_vortex.png")
+    write("free_wake_tip_vortex.csv", rows)
+
+
+def coaxial():
+    case = load_case(CASES / "harrington_rotor1_coaxial.toml")
+    up, lo = case.rotors
+    o = coaxial_options(case, up)
+    v = replace(o, interference="vortex_wake")
+    m = solve_coaxial(up, lo, o, case.flight, case.environment)
+    p = solve_vortex_coaxial(up, lo, v, case.flight, case.environment)
+    t = time.perf_counter()
+    f = solve_free_coaxial(up, lo, replace(v, wake="free"), case.flight, case.environment)
+    elapsed = time.perf_counter() - t
+    rows = []
+    for name, c in (("momentum", m), ("prescribed vortex wake", p), ("free vortex wake", f)):
+        mm = coaxial_metrics(c)
+        rows.append(dict(model=name, CP=mm["CP"], thrust_share_upper=mm["thrust_share_upper"], eta_c=mm["eta_c"],
+                         r_c_R=c.contraction.r_c_R, passes=c.iterations,
+                         sweeps=len(c.history.get("free_wake_displacement_R", ()))))
+    write("free_wake_coaxial.csv", rows)
+    print(f"   free pair: {elapsed:.1f} s")
+    return rows, elapsed
+
+
+def convergence():
+    """The single rotor at 8 deg in the free wake over segments per turn and turns."""
+    case = load_case(CASES / "harrington_rotor1_single.toml")
+    r = case.rotors[0].replace(collective=math.radians(8.0))
+    rows = []
+    for turns, per_turn in ((4, 18), (4, 36), (4, 72), (3, 36), (6, 36)):
+        f = solve_free_rotor(r, case.flight, case.environment, numerics=WakeNumerics(turns=turns, per_turn=per_turn))
+        CT, CP = coefficients(f.solution)
+        age, rr, z, _ = tip_path(f)
+        k = int(np.argmin(np.abs(age - 2.0 * math.pi)))
+        rows.append(dict(turns=turns, segments_per_turn=per_turn, CT=CT, CP=CP, kappa=kappa(f.solution),
+                         r_R_one_turn=rr[k], z_R_one_turn=z[k], sweeps=len(f.displacement)))
+    write("free_wake_convergence.csv", rows)
+    return rows
+
+
+def main():
+    plt = pyplot()
+    single(plt)
+    coaxial()
+    convergence()
+
+
+if __name__ == "__main__":
+    main()
