@@ -3,7 +3,9 @@
 - Harrington rotor 1 alone in hover in its own prescribed wake (30 panels, 4 turns, 36 segments per
   turn): the issue's budget 0.5 s;
 - the Harrington pair torque-balanced at CT = 0.004 with interference = "vortex_wake" (8 phases):
-  budget 2 s.
+  budget 2 s;
+- the same two with wake = "free" (the tip vortices relaxed, coupling/vortex/free_wake.py; the prescribed
+  solution is the start and is included): budget 30 s for the pair.
 The first call compiles the Biot-Savart kernel (cached on disk after); best of several repeats.
 """
 from __future__ import annotations
@@ -16,6 +18,8 @@ from timing import best_time
 from coaxprop.case.parse import load_case
 from coaxprop.case.solve import coaxial_options
 from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
+from coaxprop.coupling.vortex.free_coaxial import solve_free_coaxial
+from coaxprop.coupling.vortex.free_rotor import solve_free_rotor
 from coaxprop.coupling.vortex.rotor import solve_vortex_rotor
 from coaxprop.demo import builtin_case_path
 
@@ -28,8 +32,13 @@ def main():
     up, lo = pair.rotors
     o = replace(coaxial_options(pair, up), interference="vortex_wake")
     t2 = best_time(lambda: solve_vortex_coaxial(up, lo, o, pair.flight, pair.environment), repeat=3, number=2)
+    t3 = best_time(lambda: solve_free_rotor(rotor, single.flight, single.environment), repeat=2, number=1)
+    free = replace(o, wake="free")
+    t4 = best_time(lambda: solve_free_coaxial(up, lo, free, pair.flight, pair.environment), repeat=2, number=1)
     print(f"single rotor, prescribed vortex wake:           {t1:.3f} s (budget 0.5 s)")
     print(f"coaxial pair, torque-trimmed, vortex wake:      {t2:.3f} s (budget 2 s)")
+    print(f"single rotor, free vortex wake:                 {t3:.3f} s")
+    print(f"coaxial pair, torque-trimmed, free vortex wake: {t4:.3f} s (budget 30 s)")
 
 
 if __name__ == "__main__":

@@ -63,7 +63,7 @@ def single(plt):
                         f"kappa_{name}": kappa(s)})
         row.update(sweeps=len(f.displacement), seconds=elapsed)
         rows.append(row)
-        paths[coll] = (tip_path(f), p)
+        paths[coll] = (tip_path(f), p, row["CT_free"])
     write("free_wake_single.csv", rows)
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.plot(d["CP"] * 1e4, d["CT"] * 1e3, "ko", ms=4, label="Harrington (1951), measured")
@@ -78,13 +78,14 @@ def single(plt):
 
 
 def geometry(plt, case, paths):
-    """The free tip vortex (its centroid) against Landgrebe's tip vortex at each rotor's free CT."""
+    """The free tip vortex (its centroid) against Landgrebe's tip vortex at the free wake's CT (his
+    descent rates from the prescribed solution's shape, hover: no convection)."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     rows = []
-    for (coll, ((age, r, z, r0), p)), colour in zip(paths.items(), ("C0", "C1", "C2")):
+    for (coll, ((age, r, z, r0), p, CT)), colour in zip(paths.items(), ("C0", "C1", "C2")):
         rotor = case.rotors[0].replace(collective=math.radians(coll))
-        CT = coefficients(p.solution)[0]
-        shape = shape_of(rotor, case.environment, p.blade, p.solution.thrust, p.gamma, 0.0, far_wake="landgrebe")
+        q = case.environment.density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2
+        shape = shape_of(rotor, case.environment, p.blade, CT * q, p.gamma, 0.0, far_wake="landgrebe")
         s1, s2 = tip_descent_rates(shape)
         psi_b = math.pi
         z_l = np.where(age <= psi_b, s1 * age, s1 * psi_b + s2 * (age - psi_b))

@@ -1,5 +1,5 @@
-"""The free vortex wake: trailer markers moved by the local velocity until the wake is a stream
-surface of its own field, steady in the rotating frame (hover and axial climb).
+"""The free vortex wake: the tip vortex's markers moved by the local velocity until it is a stream
+line of the field, steady in the rotating frame (hover and axial climb; docs/vortex-wake.md).
 
 In the frame turning with the blades the periodic wake is steady, and each trailer is a streamline of
 the relative flow; with the wake age zeta = Omega t as the parameter along it (Bagai & Leishman 1995,
@@ -9,21 +9,22 @@ the steady limit of their wake equation dr/dpsi + dr/dzeta = V / Omega):
 
 (psi the marker's azimuth from its blade in the direction of rotation, z downstream, U_z the climb
 speed, v the velocity of every wake and bound vortex at the marker by Biot-Savart, wake.py). Each sweep
-evaluates v at all markers of the current geometry (one compiled Biot-Savart call per wake, no loop over
+evaluates v at the tip vortex's markers of the current geometry (one compiled Biot-Savart call per wake, no loop over
 segments), integrates the three rates from the release point (fixed on the lifting line) along the wake
-age with the trapezoidal rule, x_j+1 = x_j + dzeta (f_j + f_j+1) / 2, and moves every marker a
-fraction `relaxation` of the way to the new path (an under-relaxed Jacobi iteration; Bagai &
-Leishman's pseudo-implicit predictor-corrector averages the same two-point velocities, but its
-predictor-corrector pair is not built: the under-relaxed sweep is simpler and converges here in a few
-dozen sweeps).
+age with the trapezoidal rule, x_j+1 = x_j + dzeta (f_j + f_j+1) / 2 (the last turn with the last
+free marker's rates), and moves every marker a fraction `relaxation` of the way to the new path (an
+under-relaxed Jacobi iteration; Bagai & Leishman's pseudo-implicit predictor-corrector averages the
+same two-point velocities, but its predictor-corrector pair is not built: the under-relaxed sweep is
+simpler and converges here in a few dozen sweeps at 36 segments per turn).
 
 The trailers outboard of the bound circulation's outermost peak (the tip vortex's vorticity,
 geometry.py) are treated as one rolled-up vortex: they move with their strength-weighted mean
 velocity (in which their mutual induction cancels, as for point vortices) and keep the prescribed
-wake's arrangement r_k = r_v(zeta) r_k,0 / r_v,0 about their centroid r_v, at its azimuth and depth;
-inboard trailers move each with its own velocity. Beyond the last marker each trailer is closed by
-the prescribed wake's semi-infinite cylinder, with the radius of its last marker and the pitch of its
-last turn.
+wake's arrangement r_k = r_v(zeta) r_k,0 / r_v,0 about their centroid r_v, at its azimuth and depth.
+The inboard trailers keep the prescribed descent and azimuth (geometry.trailer_paths) and contract with
+the tip vortex, r_k = r_k,0 r_v / r_v,0 (a free sheet's root vortex climbed through the disk). Beyond
+the last marker each trailer is closed by the prescribed wake's semi-infinite cylinder, with the radius
+of its last marker and the pitch of its last turn, and its radial velocity (cylinder_radial).
 """
 from __future__ import annotations
 
@@ -222,7 +223,8 @@ def velocity_at(source: RotorWake, gamma, points, shifts=(0.0,)) -> np.ndarray:
     blob = replace(source, blob_cores=True) if isinstance(source, FreeRotorWake) else source
     for d in shifts:
         w = blob if d == 0.0 else replace(blob, psi0=blob.psi0 + d)
-        total += w.influence(points) @ g
+        with np.errstate(invalid="ignore"):  # a wake's last markers lie on its cylinders' edges: sweep drops them
+            total += w.influence(points) @ g
     return total / len(shifts)
 
 
