@@ -76,7 +76,12 @@ def coaxial_warnings(c: CoaxialSolution) -> list[str]:
         out.append(f"coaxial spacing {h:.3g} R is below the range the wake model was built for ({lo:g}-{hi:g} R): "
                    f"the lower blades cut the upper rotor's near wake, an unsteady interaction the steady "
                    f"slipstream mapping leaves out")
-    if c.options.interference == "vortex_wake":
+    if c.options.interference == "vortex_wake" and c.options.wake == "free":
+        out.append("coaxial: the free vortex wake is new: on Harrington rotor 1 alone in hover its induced power "
+                   "factor is 0.98-1.08 at 36 segments per turn, and it is not converged in segments per turn "
+                   "(1.19 at 72); its inboard sheet is prescribed (docs/vortex-wake.md, \"The free wake\"); "
+                   "compare with wake = \"prescribed\" and interference = \"momentum\"")
+    elif c.options.interference == "vortex_wake":
         out.append("coaxial: the vortex-wake interference is new: on Harrington rotor 1 alone in hover its "
                    "induced power factor is 0.90-0.99 (CT 0.001-0.0037), at or just below ideal momentum theory "
                    "where real rotors show 1.1-1.2, so its induced powers are still optimistic by some 10-20 % "
