@@ -58,6 +58,9 @@ class Table:
         v = self.raw(name, default)
         if v is default and default is not MISSING:
             return v
+        if type(v) is float and math.isfinite(v) and (gt is None or v > gt) and (ge is None or v >= ge) \
+                and (lt is None or v < lt) and (le is None or v <= le):
+            return v  # what number_problem returns for a finite float within the bounds, without its calls
         x, problem = number_problem(v, gt=gt, ge=ge, lt=lt, le=le)
         if problem:
             raise CaseError(self.key(name), problem)  # the key path is built only for the error

@@ -126,10 +126,10 @@ def solve_sections(p: Sections, xtol: float = el.XTOL, maxiter: int = el.MAXITER
         # reads only these element arrays, flattened as flatten flattens them
         chord, pitch, ux, ut, uip, g = (_flat_array(x, shape, n)
                                         for x in (p.chord, p.pitch, p.ux, p.ut, p.uip, p.gradient))
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            out, flags, complete = kernel.solve_elements(
-                r, chord, pitch, ux, ut, p.blades, p.radius, p.hub_radius, p.tip_loss, p.hub_loss, polar, xtol,
-                maxiter, p.density, p.viscosity, p.speed_of_sound, uip, g)
+        # compiled code raises no floating-point warnings (Numba's error_model "numpy", or the library)
+        out, flags, complete = kernel.solve_elements(
+            r, chord, pitch, ux, ut, p.blades, p.radius, p.hub_radius, p.tip_loss, p.hub_loss, polar, xtol,
+            maxiter, p.density, p.viscosity, p.speed_of_sound, uip, g)
         if complete:  # every field computed by the kernel: one buffer, reshaped once
             rows = out.reshape((len(out),) + shape)
             bits = flags.reshape((len(flags),) + shape)

@@ -187,7 +187,7 @@ def axisymmetric_points(rotor: Rotor, state: FlightState, blade: Blade, r_eval, 
     part; else checked at 12 azimuths."""
     scale = 1e-12 * points.omega * rotor.radius
     v0 = points.freestream
-    if all(f.axisymmetric for f in fields) and not np.any(state.body_rates):
+    if all(f.axisymmetric for f in fields) and not np.asarray(state.body_rates).any():  # np.any without its wrapper
         return np.hypot(v0[:, 0], v0[:, 1]) <= scale
     psi = azimuths(12) + 0.1234
     uz, ut, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi, fields, r_eval,

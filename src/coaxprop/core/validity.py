@@ -138,16 +138,18 @@ def point_states(polar, thrust, freestream, elements, axes=(-2, -1)) -> dict:
     else:
         outside = ((re < re_range[0]) | (re > re_range[1])).mean(axis=axes)
     # the arrays' own reductions: what np.mean, np.max and np.min call, without their wrappers
+    band = np.asarray(elements.turbulent_wake)  # its mean: the count over the size (np.mean's exact sum)
+    n = band.size if axes is None else math.prod(band.shape[a] for a in axes)
     return dict(thrust=thrust, freestream=freestream,
-                turbulent_share=np.asarray(elements.turbulent_wake).mean(axis=axes),
+                turbulent_share=np.count_nonzero(band, axis=axes) / n,
                 mach_max=np.asarray(elements.mach).max(axis=axes), reynolds_min=re.min(axis=axes),
                 reynolds_max=re.max(axis=axes), reynolds_outside=outside)
 
 
 def point_state(states: dict, j: int | np.integer | tuple = ()) -> PointState:
     """The PointState of point j of point_states' arrays (j = (): the arrays of one point)."""
-    fields: dict[str, Any] = {k: (tuple(float(x) for x in np.asarray(v)[j]) if k == "freestream"
-                                  else float(np.asarray(v)[j]))
+    fields: dict[str, Any] = {k: (tuple(np.asarray(v, dtype=float)[j].tolist()) if k == "freestream"
+                                  else float(np.asarray(v)[j] if j != () else v))
                               for k, v in states.items()}
     return PointState(**fields)
 

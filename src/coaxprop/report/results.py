@@ -55,30 +55,40 @@ def check_finite(result, path: str = "result") -> None:
 
 def _first_non_finite(x) -> tuple[str, float] | None:
     """(where, value) of the first infinite or NaN number in x (where: ".key" and "[i]" from x
-    down), or None where every number in x is finite."""
-    if isinstance(x, float):
-        return None if math.isfinite(x) else ("", x)
-    if isinstance(x, dict):
+    down), or None where every number in x is finite. Types are compared with ``is`` (the JSON
+    result holds plain floats, ints, strings, None, dicts and lists); a list of numbers is summed
+    in C, a list of strings passed over, and only any other list looked at element by element.
+    A finite sum of numbers means every one is finite (a NaN or an infinity makes it NaN or
+    infinite); an infinite sum of finite numbers (overflow) is looked at element by element."""
+    t = type(x)
+    if t is dict:
         for k, v in x.items():
-            if isinstance(v, float):
-                if not math.isfinite(v):
-                    return f".{k}", v
-            elif isinstance(v, (dict, list, tuple)):
+            tv = type(v)
+            if tv is dict or tv is list or tv is tuple:
                 bad = _first_non_finite(v)
                 if bad is not None:
                     return f".{k}{bad[0]}", bad[1]
+            elif isinstance(v, float) and not math.isfinite(v):  # NumPy's float64 too
+                return f".{k}", v
         return None
-    if isinstance(x, (list, tuple)):
-        total: object
-        try:
-            total = sum(x)
-        except (TypeError, OverflowError):  # not only numbers (nested lists, strings, None), or huge ints
-            total = math.nan
-        if isinstance(total, float) and not math.isfinite(total):
-            for i, v in enumerate(x):
-                bad = _first_non_finite(v)
-                if bad is not None:
-                    return f"[{i}]{bad[0]}", bad[1]
+    if isinstance(x, float):
+        return None if math.isfinite(x) else ("", x)
+    if (t is list or t is tuple) and x:
+        t0 = type(x[0])
+        if t0 is float or t0 is int or isinstance(x[0], float):
+            total: object
+            try:
+                total = sum(x)
+            except (TypeError, OverflowError):  # not only numbers (None, strings), or huge ints
+                total = math.nan
+            if type(total) is int or (type(total) is float and math.isfinite(total)):
+                return None
+        elif t0 is str and all(type(v) is str for v in x):
+            return None
+        for i, v in enumerate(x):
+            bad = _first_non_finite(v)
+            if bad is not None:
+                return f"[{i}]{bad[0]}", bad[1]
     return None
 
 
@@ -109,6 +119,20 @@ def rotor_result(s: RotorSolution) -> dict:
     phi = el.phi
     mean = azimuth_mean
     hub_force, hub_moment = s.hub_force.tolist(), s.hub_moment.tolist()
+    sections = {
+        "r_R": x.tolist(),
+        "dCT_dr": (dT * R / q).tolist(), "dCQ_dr": (dQ / q).tolist(),
+        "dT_dr_N_m": dT.tolist(), "dQ_dr_Nm_m": dQ.tolist(),
+        "chord_m": s.blade.chord.tolist(),
+        "pitch_deg": np.degrees(s.blade.twist + rotor.collective).tolist(),
+        "alpha_deg": np.degrees(mean(el.alpha)).tolist(),
+        "phi_deg": np.degrees(mean(phi)).tolist(),
+        "cl": mean(el.cl).tolist(), "cd": mean(el.cd).tolist(),
+        "F": mean(el.F).tolist(),
+        "induced_axial_m_s": mean(el.w * np.cos(phi)).tolist(),
+        "induced_swirl_m_s": mean(el.w * np.sin(phi)).tolist(),
+        "reynolds": mean(el.reynolds).tolist(), "mach": mean(el.mach).tolist(),
+    }
     return {
         "thrust_N": s.thrust, "torque_Nm": s.torque, "power_W": s.power,
         "CT": CT, "CQ": CQ, "CP": CP,
@@ -123,26 +147,20 @@ def rotor_result(s: RotorSolution) -> dict:
                 "frame": "rotor axes: x_r in-plane (psi = 0), y_r = z_r x x_r, z_r downstream"},
         "turbulent_wake_fraction": s.turbulent_wake_fraction,
         "wake_skew_deg": math.degrees(s.wake_skew), "inflow_gradient": rotor.inflow_gradient,
-        "sections": {
-            "r_R": x.tolist(),
-            "dCT_dr": (dT * R / q).tolist(), "dCQ_dr": (dQ / q).tolist(),
-            "dT_dr_N_m": dT.tolist(), "dQ_dr_Nm_m": dQ.tolist(),
-            "chord_m": s.blade.chord.tolist(),
-            "pitch_deg": np.degrees(s.blade.twist + rotor.collective).tolist(),
-            "alpha_deg": np.degrees(mean(el.alpha)).tolist(),
-            "phi_deg": np.degrees(mean(phi)).tolist(),
-            "cl": mean(el.cl).tolist(), "cd": mean(el.cd).tolist(),
-            "F": mean(el.F).tolist(),
-            "induced_axial_m_s": mean(el.w * np.cos(phi)).tolist(),
-            "induced_swirl_m_s": mean(el.w * np.sin(phi)).tolist(),
-            "reynolds": mean(el.reynolds).tolist(), "mach": mean(el.mach).tolist(),
-        },
-        "azimuthal": {
-            "psi_deg": np.degrees(s.psi).tolist(),
-            "dT_dr_N_m": el.dT.tolist(), "dQ_dr_Nm_m": el.dQ.tolist(),
-            "alpha_deg": np.degrees(el.alpha).tolist(),
-        },
+        "sections": sections,
+        "azimuthal": azimuthal_result(s, sections),
     }
+
+
+def azimuthal_result(s: RotorSolution, sections: dict) -> dict:
+    """The per-azimuth distributions; with one azimuth, copies of the sections' rows (the same
+    numbers: the mean over one azimuth is its value)."""
+    el = s.elements
+    if s.psi.size == 1:
+        return {"psi_deg": [math.degrees(float(s.psi[0]))], "dT_dr_N_m": [list(sections["dT_dr_N_m"])],
+                "dQ_dr_Nm_m": [list(sections["dQ_dr_Nm_m"])], "alpha_deg": [list(sections["alpha_deg"])]}
+    return {"psi_deg": np.degrees(s.psi).tolist(), "dT_dr_N_m": el.dT.tolist(), "dQ_dr_Nm_m": el.dQ.tolist(),
+            "alpha_deg": np.degrees(el.alpha).tolist()}
 
 
 def signed_torque(s: RotorSolution) -> float:
