@@ -70,6 +70,8 @@ class Table:
         v = self.raw(name, default)
         if v is default and default is not MISSING:
             return v
+        if type(v) is int and (ge is None or v >= ge) and (le is None or v <= le):
+            return v  # a whole number within the bounds, as below, without building the key path
         k = self.key(name)
         whole = isinstance(v, int) or (isinstance(v, float) and math.isfinite(v) and v == int(v))
         if isinstance(v, bool) or not whole:
@@ -85,11 +87,10 @@ class Table:
         v = self.raw(name, default)
         if v is default and default is not MISSING:
             return v
-        k = self.key(name)
         if not isinstance(v, str):
-            raise CaseError(k, f"must be a string (got {show(v)})")
+            raise CaseError(self.key(name), f"must be a string (got {show(v)})")
         if choices is not None and v not in choices:
-            raise CaseError(k, f"must be one of {', '.join(repr(c) for c in choices)} (got {show(v)})")
+            raise CaseError(self.key(name), f"must be one of {', '.join(repr(c) for c in choices)} (got {show(v)})")
         return v
 
     def boolean(self, name, default=MISSING) -> bool:
@@ -179,14 +180,13 @@ def number_problem(v, *, gt=None, ge=None, lt=None, le=None) -> tuple[float, str
 
 def check_array(key, v) -> np.ndarray:
     """A list of finite numbers (not booleans) as a float array; CaseError naming the first bad
-    element otherwise. A list of Python floats alone is converted and checked at once (NumPy); any
+    element otherwise. A list of Python floats alone is checked at once by its sum (finite only if
+    every element is; an overflowing sum of finite values goes the long way) and converted; any
     other list is read element by element, with the same result."""
     if not isinstance(v, (list, tuple)):
         raise CaseError(key, f"must be an array of numbers (got {show(v)})")
-    if set(map(type, v)) == {float}:
-        a = np.array(v, dtype=float)
-        if np.isfinite(a).all():
-            return a
+    if set(map(type, v)) == {float} and math.isfinite(sum(v)):  # a finite sum: every element finite
+        return np.array(v, dtype=float)
     for i, x in enumerate(v):
         if not is_number(x):
             raise CaseError(f"{key}[{i}]", f"must be a number (got {show(x)})")
