@@ -184,8 +184,9 @@ def element_inflow(state: FlightState, mount: Mount, rotation_sign: int, r, psi,
     psi = np.asarray(psi, dtype=float)[:, None]
     s = rotation_sign
     v0 = freestream_in_rotor_axes(state, mount) if hub_velocity is None else np.asarray(hub_velocity, dtype=float)
-    v0x, v0y, v0z = (v0[..., i, None, None] for i in range(3))
-    ox, oy, oz = mount.rotor_axes() @ np.asarray(state.body_rates, dtype=float)
+    v0 = v0[..., None, None, :]
+    v0x, v0y, v0z = v0[..., 0], v0[..., 1], v0[..., 2]
+    ox, oy, oz = (mount.rotor_axes() @ np.asarray(state.body_rates, dtype=float)).tolist()  # Python floats
     cos, sin = np.cos(psi), np.sin(psi)
     vx = v0x + (s * oz) * r * sin
     vy = v0y - oz * r * cos

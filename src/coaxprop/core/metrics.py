@@ -33,6 +33,9 @@ def airspeed(freestream):
     sqrt(vx^2 + vy^2 + vz^2) elementwise, so that one point's speed is the same bits alone or in
     a batch."""
     v = np.asarray(freestream, dtype=float)
+    if v.ndim == 1:  # one point: the same operations on Python floats (the same bits, a tenth of the cost)
+        vx, vy, vz = v.tolist()
+        return math.sqrt(vx * vx + vy * vy + vz * vz)
     vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
     return np.sqrt(vx * vx + vy * vy + vz * vz)
 
