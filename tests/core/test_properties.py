@@ -14,7 +14,8 @@ Claims:
   ideal 2 / (1 + sqrt(1 + T / (q A))), q = rho V^2 / 2;
 - energy: at every element the blade gives the air no less power than zero (induced and profile
   losses are not negative), so in axial flow the shaft power is at least the thrust times the axial
-  speed, P >= T U_z (climb, hover, descent and windmilling alike);
+  speed, P >= T U_z (climb, hover, descent and windmilling alike); in oblique flow, with the hub
+  force H, P >= T u_z - H u_x (the work of the whole rotor force on the arriving air);
 - invariants: in axial flow the azimuth count does not matter; reversing the rotation mirrors the
   solution; the thrust is continuous as the axial speed passes through zero and through the
   windmill state.
@@ -202,6 +203,26 @@ def test_no_element_takes_energy_from_the_induced_and_profile_losses(case):
     given_to_air = s.ut * dFt - s.ux * el.dT
     scale = np.abs(s.ut * dFt) + np.abs(s.ux * el.dT)
     assert np.all(given_to_air >= -1e-9 * scale - 1e-300), f"min {given_to_air.min():.3g} W/m"
+
+
+@fixed(150)
+@given(cases(body_rates=False), st.sampled_from(["none", "coleman", "pitt_peters"]))
+def test_in_oblique_flow_the_shaft_power_covers_the_work_of_the_whole_rotor_force(case, gradient):
+    """Energy of the whole rotor at any inflow angle: with the rotor's force (H, Y, -T) in rotor
+    axes and the arriving air u = V (sin a, 0, cos a), the rotor does work -F . u = T u_z - H u_x on
+    the air's motion, and what the shaft gives beyond it is induced and profile loss, so
+    P >= T u_z - H u_x (windmilling included). T u_z / P alone (eta) may exceed 1 in oblique flow:
+    the in-plane flow does work through H. A hub force of the wrong sign or size breaks it."""
+    case["rotor"][0]["inflow_gradient"] = gradient
+    result = solve_or_refuse(case)
+    if result is None:
+        return
+    (r,) = result["rotors"].values()
+    V, a = case["flight"]["velocity_m_s"], math.radians(case["flight"]["inflow_angle_deg"])
+    ux, uz = V * math.sin(a), V * math.cos(a)
+    T, P, H = r["thrust_N"], r["power_W"], r["hub"]["H_N"]
+    work = T * uz - H * ux
+    assert P >= work - 1e-9 * (abs(P) + abs(T * uz) + abs(H * ux)), f"P = {P:.6g} W below -F.u = {work:.6g} W"
 
 
 @fixed(300)
