@@ -148,8 +148,9 @@ def point_states(polar, thrust, freestream, elements, axes=(-2, -1)) -> dict:
 
 def point_state(states: dict, j: int | np.integer | tuple = ()) -> PointState:
     """The PointState of point j of point_states' arrays (j = (): the arrays of one point)."""
+    one = type(j) is tuple and not j  # the arrays of one point
     fields: dict[str, Any] = {k: (tuple(np.asarray(v, dtype=float)[j].tolist()) if k == "freestream"
-                                  else float(np.asarray(v)[j] if j != () else v))
+                                  else float(v if one else np.asarray(v)[j]))
                               for k, v in states.items()}
     return PointState(**fields)
 
