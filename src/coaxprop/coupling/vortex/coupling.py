@@ -28,7 +28,7 @@ from coaxprop.coupling.coaxial.fields import place_lower
 from coaxprop.coupling.coaxial.options import CoaxialOptions, CoaxialSolution
 from coaxprop.coupling.coaxial.trim import _Trim
 from coaxprop.coupling.coaxial.wake import Contraction
-from coaxprop.coupling.vortex.fixed_point import Broyden
+from coaxprop.coupling.vortex.fixed_point import Anderson
 from coaxprop.coupling.vortex.geometry import crossing, tip_contraction
 from coaxprop.coupling.vortex.induction import influence_on, phase_azimuths
 from coaxprop.coupling.vortex.lifting_line import layout, solve_circulation, thrust_coefficient, totals
@@ -113,11 +113,12 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
     gamma = None
     conv = [climb / (upper.omega * upper.radius), climb / (lower.omega * lower.radius)]
     hover_u = math.sqrt(max(thrust_coefficient(layout(upper, 2), environment, thrust_u), 1e-8) / 2.0)
-    secant = Broyden(4, scale=[0.0, 0.0, hover_u, hover_u])
+    accel: Anderson | None = None
     history: dict[str, list[float]] = {
         k: [] for k in ("r_c_R", "U_uzadd_m_s", "upper_thrust_N", "lower_thrust_N", "upper_torque_Nm",
                         "lower_torque_Nm", "upper_collective_deg", "lower_collective_deg", "upper_rpm", "lower_rpm")}
     jac = None
+    solved = None  # the last pass's circulations: the warm start of the next
     for it in range(1, options.max_iterations + 1):
         bu, bl = layout(upper, options.vortex_panels), layout(lower, options.vortex_panels)
         gu = gamma[:bu.r.size] if gamma is not None else np.zeros(bu.r.size)
@@ -135,23 +136,32 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
         if options.coupling:
             infl[(1, 0)] = influence_on(wake_u, bl, sl, options.spacing, at_l)
             infl[(0, 1)] = influence_on(wake_l, bu, su, 0.0, at_u)
-        upper, lower, gamma, els, jac = _trimmed(trim, upper, lower, options, environment, climb, infl, gamma, jac)
+        upper, lower, solved, els, jac = _trimmed(trim, upper, lower, options, environment, climb, infl, solved, jac)
         bu, bl = layout(upper, options.vortex_panels), layout(lower, options.vortex_panels)
         (Tu, Qu), (Tl, Ql) = totals(bu, els[0]), totals(bl, els[1])
         n_u = bu.r.size
-        cross_u = _disk_mean(bu, infl[(0, 1)][0] @ gamma[n_u:]) if options.coupling else 0.0
-        cross_l = _disk_mean(bl, infl[(1, 0)][0] @ gamma[:n_u]) if options.coupling else 0.0
+        cross_u = _disk_mean(bu, infl[(0, 1)][0] @ solved[n_u:]) if options.coupling else 0.0
+        cross_l = _disk_mean(bl, infl[(1, 0)][0] @ solved[:n_u]) if options.coupling else 0.0
         conv_new = [(climb + cross_u) / (upper.omega * upper.radius), (climb + cross_l) / (lower.omega * lower.radius)]
-        cross = crossing(shape_of(upper, environment, bu, Tu, gamma[:n_u], conv_new[0]), upper.radius, options.spacing)
+        cross = crossing(shape_of(upper, environment, bu, Tu, solved[:n_u], conv_new[0]), upper.radius,
+                         options.spacing)
         _record(history, cross[0], cross_u, Tu, Tl, Qu, Ql, upper, lower)
-        p = np.array([thrust_u, thrust_l, *conv])
-        p_new = np.array([Tu, Tl, *conv_new])
+        # the wake's parameters: thrusts, convection ratios and the circulations its shape is built from
+        p_new = np.r_[Tu, Tl, conv_new, solved]
+        if gamma is None:  # the first pass's wake had no circulation to shape it: start the iteration from here
+            thrust_u, thrust_l, conv, gamma = Tu, Tl, list(conv_new), solved.copy()
+            continue
+        p = np.r_[thrust_u, thrust_l, conv, gamma]
         hover = math.sqrt(max(thrust_coefficient(bu, environment, Tu + Tl), 1e-8) / 2.0)
-        tol = np.array([abs(Tu), abs(Tl), hover, hover]) * max(options.tolerance, GEOMETRY_TOLERANCE)
-        if np.all(np.abs(p_new - p) <= tol):
-            return _solution(upper, lower, options, environment, bu, bl, els, gamma, infl, climb, cross,
+        g_size = float(np.max(np.abs(solved))) or 1.0
+        size = np.r_[abs(Tu), abs(Tl), hover, hover, np.full(solved.size, g_size)]
+        if np.all(np.abs(p_new - p) <= size * max(options.tolerance, GEOMETRY_TOLERANCE)):
+            return _solution(upper, lower, options, environment, bu, bl, els, solved, infl, climb, cross,
                              conv_new, index, it, history, Tu, Tl, Qu, Ql)
-        thrust_u, thrust_l, *conv = secant.step(p, p_new)
+        if accel is None:
+            accel = Anderson(np.r_[abs(Tu), abs(Tl), hover_u, hover_u, np.full(solved.size, g_size)])
+        x = accel.step(p, p_new)
+        thrust_u, thrust_l, conv, gamma = x[0], x[1], list(x[2:4]), x[4:]
     raise ConvergenceError(f"vortex wake: the coaxial wake geometry did not settle in {options.max_iterations} passes "
                            f"(thrusts {history['upper_thrust_N'][-1]:.6g} / {history['lower_thrust_N'][-1]:.6g} N)")
 

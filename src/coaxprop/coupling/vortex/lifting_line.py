@@ -24,6 +24,7 @@ lower the largest residual is halved (up to BACKTRACKS times).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -37,6 +38,7 @@ from coaxprop.errors import ConvergenceError
 NEWTON_TOLERANCE = 1e-11  # on Gamma, relative to Omega R^2 of each rotor
 NEWTON_ITERATIONS = 40
 BACKTRACKS = 8  # step halvings before a Newton step is taken whatever the residual
+CONTINUATION = (0.5, 0.7, 0.85, 0.95, 1.0)  # pitch fractions of the fallback start
 
 
 @dataclass(frozen=True)
@@ -104,7 +106,8 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     base : list of (uz, ut) [m/s] per blade: the arriving flow without any wake (Omega r included)
     influence : dict (i, j) -> array (3, n_i, n_j): the axial, azimuthal and radial velocity [m/s] at
         blade i's control points per unit Gamma of blade j's panels (wake.py, projected)
-    gamma0 : initial circulations (concatenated) or None (zero)
+    gamma0 : initial circulations (concatenated), or None: continuation in pitch from zero circulation
+        at half the pitch (CONTINUATION), which keeps to the attached branch
 
     Returns
     -------
@@ -119,6 +122,36 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
         Gt[cuts[i]:cuts[i + 1], cuts[j]:cuts[j + 1]] = g[1]
     uz0 = np.concatenate([np.asarray(b[0], float) for b in base])
     ut0 = np.concatenate([np.asarray(b[1], float) for b in base])
+    gamma = None if gamma0 is None else _newton(blades, env, cuts, (uz0, ut0), (Gz, Gt), gamma0)
+    if gamma is None:
+        # without a start, or from a start on the stalled side of cl_max (a polar falling beyond it makes
+        # the lifting line's solution non-unique): continue from the attached flow of smaller pitches
+        gamma = np.zeros(n)
+        for t in CONTINUATION:
+            pitched = [dataclasses.replace(bl, pitch=t * bl.pitch) for bl in blades]
+            gamma = _newton(pitched, env, cuts, (uz0, ut0), (Gz, Gt), gamma)
+            if gamma is None:
+                break
+    if gamma is None:
+        raise ConvergenceError(f"vortex wake: the blade circulation did not converge in {NEWTON_ITERATIONS} "
+                               "Newton steps, from the last pass's circulation nor by continuation in pitch")
+    uz, ut = uz0 + Gz @ gamma, ut0 + Gt @ gamma
+    out = []
+    for i, bl in enumerate(blades):
+        sl = slice(cuts[i], cuts[i + 1])
+        el = elements(bl, env, uz[sl], ut[sl])
+        if not (np.all(np.isfinite(el.dT)) and np.all(np.isfinite(el.dQ))):
+            raise ConvergenceError(f"vortex wake: rotor {bl.rotor.name} has non-finite loads")
+        out.append(el)
+    return gamma, out
+
+
+def _newton(blades, env, cuts, arriving, influence, gamma0):
+    """Newton's method on Gamma - Gamma'(G Gamma) = 0 from gamma0 (None: zero); None if it does not converge."""
+    uz0, ut0 = arriving
+    Gz, Gt = influence
+    sizes = np.diff(cuts)
+    n = cuts[-1]
     scale = np.concatenate([np.full(s, bl.rotor.omega * bl.rotor.radius**2) for s, bl in zip(sizes, blades)])
     speed = np.concatenate([np.full(s, bl.rotor.omega * bl.rotor.radius) for s, bl in zip(sizes, blades)])
 
@@ -157,18 +190,8 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
         gamma = candidate
         res, g1, uz, ut = trial
     else:
-        worst = float(np.max(np.abs(res) / scale))
-        raise ConvergenceError(f"vortex wake: the blade circulation did not converge in {NEWTON_ITERATIONS} "
-                               f"Newton steps (largest change {worst:.3g} of Omega R^2)")
-    uz, ut = uz0 + Gz @ gamma, ut0 + Gt @ gamma
-    out = []
-    for i, bl in enumerate(blades):
-        sl = slice(cuts[i], cuts[i + 1])
-        el = elements(bl, env, uz[sl], ut[sl])
-        if not (np.all(np.isfinite(el.dT)) and np.all(np.isfinite(el.dQ))):
-            raise ConvergenceError(f"vortex wake: rotor {bl.rotor.name} has non-finite loads")
-        out.append(el)
-    return gamma, out
+        return None
+    return gamma
 
 
 def totals(blade: LiftingBlade, el: Elements) -> tuple[float, float]:

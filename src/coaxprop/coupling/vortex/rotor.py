@@ -21,10 +21,11 @@ from coaxprop.core.rotor import Rotor
 from coaxprop.core.sections import SectionSolution
 from coaxprop.core.solver import RotorSolution
 from coaxprop.coupling.coaxial.fields import rotor_twist_rate_deg
-from coaxprop.coupling.vortex.fixed_point import Broyden
+from coaxprop.coupling.vortex.fixed_point import Anderson
 from coaxprop.coupling.vortex.geometry import WakeShape, force_free_far_rates
 from coaxprop.coupling.vortex.induction import influence_on
-from coaxprop.coupling.vortex.lifting_line import LiftingBlade, layout, solve_circulation, thrust_coefficient, totals
+from coaxprop.coupling.vortex.lifting_line import (LiftingBlade, elements, layout, solve_circulation, thrust_coefficient,
+                                                   totals)
 from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 from coaxprop.errors import CaseError, ConvergenceError
 
@@ -99,14 +100,25 @@ def make_wake(rotor: Rotor, env: Environment, blade: LiftingBlade, shape: WakeSh
 
 
 def first_guess(rotor: Rotor, env: Environment, blade: LiftingBlade, climb: float) -> tuple[float, np.ndarray]:
-    """A thrust [N] to start the geometry from: blade-element thrust at the momentum-theory uniform
-    inflow of a rotor with cl_alpha 2 pi (lambda^2 + lambda_c lambda = sigma a (theta - lambda / r) r / ...)
-    is not needed: the wake of CT = 0.5 sigma (theta_0.75 / 3) is close enough for the first pass."""
-    sigma = rotor.blade.solidity()
-    theta = float(np.interp(0.75 * rotor.radius, blade.r, blade.pitch))
-    CT = max(0.25 * sigma * 5.73 * theta / 3.0, 1e-4)
+    """A thrust [N] and circulations [m^2/s] to start from: each control point's blade-element momentum
+    inflow for a lift slope a = 5.73 and no tip loss (Leishman's Principles of Helicopter
+    Aerodynamics, eq. 3.131),
+
+        lambda(x) = sqrt((sigma_x a / 16 - lambda_c / 2)^2 + sigma_x a theta x / 8) - (sigma_x a / 16 - lambda_c / 2),
+
+    sigma_x = B c / (pi R) the local solidity, x = r / R, theta the pitch, then the rotor's own polar at
+    that inflow (the circulation from the polar, so a stalled start is not taken for a lifting one)."""
     R, omega = rotor.radius, rotor.omega
-    return CT * env.density * math.pi * R**2 * (omega * R) ** 2, np.zeros(blade.r.size)
+    x, a = blade.r / R, 5.73
+    lam_c = climb / (omega * R)
+    half = rotor.blade.blades * blade.chord / (math.pi * R) * a / 16.0 - 0.5 * lam_c
+    theta = np.maximum(blade.pitch, 0.0)
+    lam = np.sqrt(half**2 + 2.0 * half * theta * x + lam_c * theta * x) - half  # sigma a theta x / 8 = 2 (half + lam_c / 2) theta x
+    lam = np.maximum(lam, lam_c)
+    el = elements(blade, env, lam * omega * R, omega * blade.r)
+    thrust, _ = totals(blade, el)
+    CT_floor = 1e-4 * env.density * math.pi * R**2 * (omega * R) ** 2
+    return max(thrust, CT_floor), el.gamma
 
 
 def solve_vortex_rotor(rotor: Rotor, state: FlightState = FlightState(), environment: Environment = Environment(),
@@ -143,19 +155,28 @@ def solve_vortex_rotor(rotor: Rotor, state: FlightState = FlightState(), environ
     base = [(np.full(blade.r.size, climb), rotor.omega * blade.r)]
     q = environment.density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2
     CT_wake = thrust / q
-    secant = Broyden(1)
+    accel: Anderson | None = None
+    solved = None
     CT = math.nan
     for it in range(1, GEOMETRY_ITERATIONS + 1):
         shape = shape_of(rotor, environment, blade, CT_wake * q, gamma, lam, numerics.far_wake_descent)
         wake = make_wake(rotor, environment, blade, shape, gamma, 0.0, 0.0, numerics)
         g = influence_on(wake, blade, rotor.rotation_sign, 0.0, [0.0])
-        gamma, (el,) = solve_circulation([blade], environment, base, {(0, 0): g}, gamma)
+        solved, (el,) = solve_circulation([blade], environment, base, {(0, 0): g}, solved)
         thrust, torque = totals(blade, el)
         CT = thrust / q
-        if abs(CT - CT_wake) <= tolerance * abs(CT):
+        # the wake's parameters (CT and the circulation that shapes its far wake) against the pass's
+        size = np.r_[abs(CT), np.full(solved.size, float(np.max(np.abs(solved))) or 1.0)]
+        p, p_new = np.r_[CT_wake, gamma], np.r_[CT, solved]
+        if np.any(gamma) and np.all(np.abs(p_new - p) <= tolerance * size):
             sol = rotor_solution(rotor, environment, blade, el, base[0], thrust, torque, np.array([0.0, 0.0, climb]))
-            return VortexRotorSolution(solution=sol, blade=blade, wake=wake, gamma=gamma, iterations=it)
-        CT_wake = float(secant.step([CT_wake], [CT])[0])
+            return VortexRotorSolution(solution=sol, blade=blade, wake=wake, gamma=solved, iterations=it)
+        if not np.any(gamma):  # the first wake had no circulation to shape it: the iteration starts here
+            CT_wake, gamma = CT, solved.copy()
+            continue
+        accel = accel or Anderson(size)
+        x = accel.step(p, p_new)
+        CT_wake, gamma = float(x[0]), x[1:]
     raise ConvergenceError(f"vortex wake: rotor {rotor.name}'s wake geometry did not settle in "
                            f"{GEOMETRY_ITERATIONS} passes (CT {CT:.6g})")
 
