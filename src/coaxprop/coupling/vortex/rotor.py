@@ -24,8 +24,14 @@ from coaxprop.coupling.coaxial.fields import rotor_twist_rate_deg
 from coaxprop.coupling.vortex.fixed_point import Anderson
 from coaxprop.coupling.vortex.geometry import WakeShape, force_free_far_rates
 from coaxprop.coupling.vortex.induction import influence_on
-from coaxprop.coupling.vortex.lifting_line import (LiftingBlade, elements, layout, solve_circulation, thrust_coefficient,
-                                                   totals)
+from coaxprop.coupling.vortex.lifting_line import (
+    LiftingBlade,
+    elements,
+    layout,
+    solve_circulation,
+    thrust_coefficient,
+    totals,
+)
 from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 from coaxprop.errors import CaseError, ConvergenceError
 
@@ -113,7 +119,8 @@ def first_guess(rotor: Rotor, env: Environment, blade: LiftingBlade, climb: floa
     lam_c = climb / (omega * R)
     half = rotor.blade.blades * blade.chord / (math.pi * R) * a / 16.0 - 0.5 * lam_c
     theta = np.maximum(blade.pitch, 0.0)
-    lam = np.sqrt(half**2 + 2.0 * half * theta * x + lam_c * theta * x) - half  # sigma a theta x / 8 = 2 (half + lam_c / 2) theta x
+    # sigma a theta x / 8 = (2 half + lam_c) theta x
+    lam = np.sqrt(half**2 + 2.0 * half * theta * x + lam_c * theta * x) - half
     lam = np.maximum(lam, lam_c)
     el = elements(blade, env, lam * omega * R, omega * blade.r)
     thrust, _ = totals(blade, el)
