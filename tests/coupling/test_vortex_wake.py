@@ -141,11 +141,37 @@ def test_lifting_line_tip_circulation_falls_with_the_tip_panel():
 
 
 def test_single_rotor_converges_at_high_collective():
-    # 12 and 14 deg used to cycle between two Newton iterates (the polar's stall kink)
+    # 12 and 14 deg used to cycle between two Newton iterates (the polar's stall kink); at 16 deg the
+    # Newton iteration from zero circulation ran onto the stalled branch (the analytic polar falls beyond
+    # cl_max at 14 deg): thrust rises with collective and flattens once the outboard sections stall
     case = load_case(DATA / "harrington_rotor1_single.toml")
     T = [solve_vortex_rotor(case.rotors[0].replace(collective=math.radians(c)), case.flight,
-                            case.environment).solution.thrust for c in (10.0, 12.0, 14.0)]
-    assert T[0] < T[1] < T[2]
+                            case.environment).solution.thrust for c in (10.0, 12.0, 14.0, 16.0, 18.0)]
+    assert T[0] < T[1] < T[2] < T[3] < T[4]
+    assert T[4] - T[3] < T[3] - T[2]
+
+
+def test_peak_vertex_recovers_a_parabolas_vertex():
+    r = np.array([0.1, 0.3, 0.45, 0.7, 0.8, 0.95])
+    g = 2.0 - 5.0 * (r - 0.52) ** 2
+    assert geometry.peak_vertex(r, g) == pytest.approx((0.52, 2.0), rel=1e-12)
+
+
+def test_tip_shares_are_continuous_as_the_peak_moves_a_panel():
+    # the outermost peak of a circulation that shifts outward steadily passes several control points;
+    # the shares (0 inboard of the peak, 1 beyond the centroid of the outboard circulation) move by
+    # steps proportional to the shift, with no jump where the peak changes panel
+    edges = np.linspace(0.2, 1.0, 21)
+    r = 0.5 * (edges[1:] + edges[:-1])
+    shifts = np.linspace(0.0, 0.1, 201)
+    w = np.array([geometry.tip_shares(edges, r, np.sqrt(np.maximum(1.0 - r, 0.0)) * (r - 0.2 * r**2 + s * r**3))
+                  for s in shifts])
+    assert np.max(np.abs(np.diff(w, axis=0))) < 20.0 * (shifts[1] - shifts[0])
+    assert w[0, 0] == 0.0 and w[0, -1] == 1.0
+    # the centroid rule: Gamma = 1 on the panels up to 0.6 and 0.5 beyond, a plateau to the first control
+    # point (0.22): r_v = r_p + int_(r_p)^R Gamma dr / Gamma_p = 0.22 + 0.38 + 0.2 = 0.8
+    w = geometry.tip_shares(edges, r, np.where(r < 0.6, 1.0, 0.5))
+    assert np.allclose(w, np.clip((edges - 0.22) / (0.8 - 0.22), 0.0, 1.0), rtol=1e-12)
 
 
 def test_harrington_induced_power_factor_is_at_least_near_ideal():

@@ -46,6 +46,9 @@ GEOMETRY_TOLERANCE = 1e-6  # the wake geometry's parameters settle to this (rela
 TRIM_TOLERANCE = 1e-12
 
 
+CROSS_SUBPOINTS = 4  # the other rotor's wake is felt as the mean over this many radii across each panel
+
+
 @dataclass(frozen=True)
 class VortexCoaxialSolution(CoaxialSolution):
     """A CoaxialSolution of the vortex-wake coupling; contraction.r_c_R is where the upper tip vortex
@@ -134,8 +137,8 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
         infl = {(0, 0): influence_on(wake_u, bu, su, 0.0, [0.0]),
                 (1, 1): influence_on(wake_l, bl, sl, options.spacing, [psi_l])}
         if options.coupling:
-            infl[(1, 0)] = influence_on(wake_u, bl, sl, options.spacing, at_l)
-            infl[(0, 1)] = influence_on(wake_l, bu, su, 0.0, at_u)
+            infl[(1, 0)] = influence_on(wake_u, bl, sl, options.spacing, at_l, CROSS_SUBPOINTS)
+            infl[(0, 1)] = influence_on(wake_l, bu, su, 0.0, at_u, CROSS_SUBPOINTS)
         upper, lower, solved, els, jac = _trimmed(trim, upper, lower, options, environment, climb, infl, solved, jac)
         bu, bl = layout(upper, options.vortex_panels), layout(lower, options.vortex_panels)
         (Tu, Qu), (Tl, Ql) = totals(bu, els[0]), totals(bl, els[1])

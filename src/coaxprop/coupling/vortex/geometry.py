@@ -15,10 +15,11 @@ linear in the radius of release r_0:
 
 z downstream; lambda is Landgrebe's convection term: the climb ratio U_z / (Omega R) plus, in a
 coaxial pair, the other rotor's mean induced axial velocity at this rotor's disk over Omega R (a
-uniform convection, docs/vortex-wake.md). Trailers outboard of the peak of the bound circulation
-(the tip vortex's vorticity before it rolls up) follow the tip vortex's path, each contracting
-from its own radius, r = r_0 (r_tip / R); inboard ones follow the sheet and contract the same way
-(an assumption: Landgrebe gives the sheet's descent, not its contraction).
+uniform convection, docs/vortex-wake.md). A trailer descends at the blend w (tip vortex) + (1 - w)
+(sheet) of the two rates, w its share of the tip vortex (tip_shares: 0 inboard of the circulation's
+outermost peak, rising to 1 at the centroid of the vorticity outboard of it, where Betz's roll-up
+puts the tip vortex; a continuous function of the circulation), each contracting from its own radius,
+r = r_0 (r_tip / R) (an assumption: Landgrebe gives the sheet's descent, not its contraction).
 """
 from __future__ import annotations
 
@@ -37,7 +38,8 @@ class WakeShape:
     """What the prescribed wake depends on: the rotor's CT (own disk and tip speed), thrust-weighted
     solidity sigma, linear twist theta_tw [deg per R], blade count, the convection ratio lambda
     (climb plus the other rotor's induction, over Omega R) and the radius of the bound
-    circulation's peak r_peak [m] (where the tip vortex's vorticity starts)."""
+    circulation's peak r_peak [m] (where the tip vortex's vorticity starts); tip_share: each trailer's
+    share of the tip vortex's path (tip_shares), () for the switch at r_peak (outboard: the tip's)."""
 
     CT: float
     sigma: float
@@ -46,6 +48,7 @@ class WakeShape:
     convection: float
     r_peak: float
     far_rates: tuple = ()  # each trailer's descent per radian over R beyond the first blade passage, () for Landgrebe's
+    tip_share: tuple = ()  # each trailer's weight of the tip vortex's path against the sheet's
 
 
 def force_free_far_rates(strength, blades: int, omega: float, radius: float, convection: float) -> np.ndarray:
@@ -76,6 +79,47 @@ def force_free_far_rates(strength, blades: int, omega: float, radius: float, con
     return rate
 
 
+def tip_shares(edges, r, gamma) -> np.ndarray:
+    """Each trailer's share w of the tip vortex's path (the rest the sheet's), a continuous function of
+    the circulation (so the wake does not jump when the peak moves a panel).
+
+    The tip vortex rolls up from the vorticity outboard of the circulation's outermost peak (r_p,
+    Gamma_p: the vertex of the parabola through the peak panel and its neighbours) and sits at its
+    centroid (Betz), r_v = r_p + (1 / Gamma_p) int_(r_p)^R Gamma dr; a trailer at r_0 follows
+
+        w = clip((r_0 - r_p) / (r_v - r_p), 0, 1)
+
+    of the tip vortex's path: the sheet's inboard of the peak, the tip vortex's beyond the centroid.
+    edges (n + 1,) [m] the panel edges, r (n,) [m] the control radii, gamma (n,) the panels' circulation.
+    """
+    edges, r, g = (np.asarray(x, dtype=float) for x in (edges, r, gamma))
+    if not np.any(g > 0.0):
+        return np.ones(edges.size)
+    r_p, g_p = peak_vertex(r, g)
+    outboard = np.maximum(edges[1:] - np.maximum(edges[:-1], r_p), 0.0)
+    r_v = r_p + float(np.sum(g * outboard)) / g_p
+    width = max(r_v - r_p, 1e-6 * edges[-1])
+    return np.clip((edges - r_p) / width, 0.0, 1.0)
+
+
+def peak_vertex(r, gamma) -> tuple[float, float]:
+    """Radius [m] and value of the outermost maximum of the circulation (scanning in from the tip while it
+    rises), refined to the vertex of the parabola through it and its neighbours: where two neighbours are
+    equal both parabolas put it midway between them, so it moves continuously from panel to panel."""
+    g = np.asarray(gamma, dtype=float)
+    k = g.size - 1
+    while k > 0 and g[k - 1] >= g[k]:
+        k -= 1
+    if k == 0 or k == g.size - 1:
+        return float(r[k]), float(g[k])
+    x, y = r[k - 1:k + 2], g[k - 1:k + 2]
+    a, b, c = np.polyfit(x - x[1], y, 2)
+    if a >= 0.0:
+        return float(r[k]), float(g[k])
+    dx = float(np.clip(-b / (2.0 * a), x[0] - x[1], x[2] - x[1]))
+    return float(x[1] + dx), float(c + b * dx + a * dx * dx)
+
+
 def tip_descent_rates(shape: WakeShape) -> tuple[float, float]:
     """s1, s2: the tip vortex's descent per radian of wake age over R, before and after the next blade."""
     CT = max(shape.CT, 0.0)
@@ -99,15 +143,16 @@ def trailer_paths(release_r, radius: float, shape: WakeShape, age):
     s2: float | np.ndarray = s2_landgrebe
     root = math.sqrt(max(shape.CT, 0.0) / 2.0)
     q1, q2 = (r0 / radius) * SHEET_K1 * root + shape.convection, (r0 / radius) * SHEET_K2 * root + shape.convection
-    tip_like = r0 > shape.r_peak
+    w = (np.asarray(shape.tip_share, dtype=float)[:, None] if len(shape.tip_share)
+         else (r0 > shape.r_peak).astype(float))
     if len(shape.far_rates):
         q2 = s2 = np.asarray(shape.far_rates, dtype=float)[:, None]
     first = np.minimum(age, psi_b)
     later = np.maximum(age - psi_b, 0.0)
-    z = np.where(tip_like, s1 * first + s2 * later, q1 * first + q2 * later) * radius
+    first_rate = (w * s1 + (1.0 - w) * q1) * np.ones_like(r0)
+    later_rate = (w * s2 + (1.0 - w) * q2) * np.ones_like(r0)
+    z = (first_rate * first + later_rate * later) * radius
     r = r0 * tip_contraction(shape.CT, age)
-    later_rate = np.where(tip_like, s2, q2) * np.ones_like(r0)
-    first_rate = np.where(tip_like, s1, q1) * np.ones_like(r0)
     rate = (later_rate if age[0, -1] > psi_b else first_rate)[:, 0] * radius
     return r, z, rate
 

@@ -17,18 +17,29 @@ from coaxprop.coupling.vortex.lifting_line import LiftingBlade
 from coaxprop.coupling.vortex.wake import RotorWake
 
 
-def influence_on(wake: RotorWake, blade: LiftingBlade, s: int, z: float, azimuths) -> np.ndarray:
+def influence_on(wake: RotorWake, blade: LiftingBlade, s: int, z: float, azimuths, subpoints: int = 1) -> np.ndarray:
     """(3, n, n_src): U_z, U_theta, U_r at blade's control points per unit Gamma of the wake's panels,
-    the mean over the blade azimuths given [rad] (counted in the blade's own direction of rotation)."""
+    the mean over the blade azimuths given [rad] (counted in the blade's own direction of rotation).
+
+    subpoints > 1: the mean over that many radii spread evenly across each panel (the midpoints of
+    equal parts) instead of the control point: for another rotor's wake, whose vortices cross this
+    blade's plane (the upper wake's boundary on the lower disk, a jump in the inflow), so that a panel
+    sees the mean inflow over its width and the loads do not depend on how close a vortex passes to
+    the control point."""
     psi = np.asarray(azimuths, dtype=float)[:, None]
-    r = blade.r[None, :]
+    if subpoints > 1:
+        f = (np.arange(subpoints) + 0.5) / subpoints
+        r = (blade.rb[:-1, None] + np.diff(blade.rb)[:, None] * f[None, :]).ravel()[None, :]
+    else:
+        r = blade.r[None, :]
     pts = np.stack([r * np.cos(psi), s * r * np.sin(psi), np.full(np.broadcast(r, psi).shape, z)], -1)
     v = wake.influence(pts.reshape(-1, 3)).reshape(psi.shape[0], r.shape[1], 3, -1)
     c, sn = np.cos(psi)[:, :, None], np.sin(psi)[:, :, None]
     uz = v[:, :, 2]
     ut = -(-sn * v[:, :, 0] + s * c * v[:, :, 1])
     ur = c * v[:, :, 0] + s * sn * v[:, :, 1]
-    return np.stack([uz.mean(0), ut.mean(0), ur.mean(0)])
+    out = np.stack([uz.mean(0), ut.mean(0), ur.mean(0)])
+    return out.reshape(3, blade.r.size, max(subpoints, 1), -1).mean(2)
 
 
 def phase_azimuths(psi0: float, wake_blades: int, phases: int) -> np.ndarray:

@@ -22,7 +22,7 @@ from coaxprop.core.sections import SectionSolution
 from coaxprop.core.solver import RotorSolution
 from coaxprop.coupling.coaxial.fields import rotor_twist_rate_deg
 from coaxprop.coupling.vortex.fixed_point import Anderson
-from coaxprop.coupling.vortex.geometry import WakeShape, force_free_far_rates
+from coaxprop.coupling.vortex.geometry import WakeShape, force_free_far_rates, tip_shares
 from coaxprop.coupling.vortex.induction import influence_on
 from coaxprop.coupling.vortex.lifting_line import (
     LiftingBlade,
@@ -80,8 +80,9 @@ def shape_of(rotor: Rotor, env: Environment, blade: LiftingBlade, thrust: float,
         g = g * (thrust / kj if kj > 0.0 else 1.0)
         strength = np.r_[0.0, g] - np.r_[g, 0.0]  # trailer b carries Gamma_b-1 - Gamma_b
         far = tuple(force_free_far_rates(strength, rotor.blade.blades, rotor.omega, rotor.radius, convection))
+    share = tuple(tip_shares(blade.rb, blade.r, gamma)) if np.any(g) else ()
     return WakeShape(CT=max(CT, 1e-6), sigma=rotor.blade.solidity(), twist_deg_per_R=rotor_twist_rate_deg(rotor),
-                     blades=rotor.blade.blades, convection=convection, r_peak=peak, far_rates=far)
+                     blades=rotor.blade.blades, convection=convection, r_peak=peak, far_rates=far, tip_share=share)
 
 
 def outer_peak(r, gamma) -> float:
