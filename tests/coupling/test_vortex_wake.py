@@ -13,16 +13,19 @@ import pytest
 import coaxprop.coupling.vortex.geometry as geometry
 from coaxprop.case.parse import load_case
 from coaxprop.case.solve import coaxial_options
+from coaxprop.core.solver import solve
 from coaxprop.coupling.coaxial.wake import landgrebe_contraction, landgrebe_wake_age
 from coaxprop.coupling.vortex.biot_savart import grouped_velocity, segment_velocity
 from coaxprop.coupling.vortex.core_model import core_radius, vatistas_factor, vatistas_swirl
 from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
 from coaxprop.coupling.vortex.geometry import WakeShape, crossing, force_free_far_rates, trailer_paths
 from coaxprop.coupling.vortex.rotor import solve_vortex_rotor
+from coaxprop.coupling.vortex.skewed import solve_skewed_vortex_rotor
 from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 
 DATA = Path(__file__).resolve().parents[2] / "src" / "coaxprop" / "data"
 MEASURED = Path(__file__).resolve().parents[1] / "data" / "harrington_rotor1_single_hover.csv"
+APC = Path(__file__).resolve().parents[1] / "data" / "apce_10x5_5400rpm.toml"
 
 
 def test_straight_segment_matches_its_closed_form():
@@ -95,7 +98,8 @@ def test_uniform_circulation_in_a_rigid_momentum_wake_gives_the_actuator_disk(mo
     # induction at the disk is gamma / 2 = v_h (far wake 2 v_h); with few blades the lifting line sees
     # more near the root trailer, so only the span from 0.36 R to the panel before the tip is checked.
     # R = Omega = 1, Gamma = 1.
-    monkeypatch.setattr(geometry, "tip_contraction", lambda CT, age: np.ones_like(np.asarray(age, dtype=float)))
+    monkeypatch.setattr(geometry, "tip_contraction",
+                        lambda CT, age, scale=1.0: np.ones_like(np.asarray(age, dtype=float)))
     lam = 0.05
     shape = WakeShape(CT=0.0, sigma=1.0, twist_deg_per_R=0.0, blades=blades, convection=lam, r_peak=0.0)
     rb = np.linspace(0.2, 1.0, 21)
@@ -149,6 +153,43 @@ def test_single_rotor_converges_at_high_collective():
                             case.environment).solution.thrust for c in (10.0, 12.0, 14.0, 16.0, 18.0)]
     assert T[0] < T[1] < T[2] < T[3] < T[4]
     assert T[4] - T[3] < T[3] - T[2]
+
+
+def test_skewed_wake_at_vanishing_incidence_is_the_axial_wake():
+    # the ring-lattice wake at M azimuths with no in-plane flow: every azimuth's circulation equal, the
+    # shed segments carry nothing, thrust and power those of the steady solver
+    case = load_case(APC)
+    rotor = case.rotors[0]
+    V = 0.5 * rotor.rpm / 60.0 * 2.0 * rotor.radius
+    numerics = WakeNumerics(turns=2.0, per_turn=24)
+    flight = dataclasses.replace(case.flight, velocity=V, inflow_angle=math.radians(1e-7))
+    sk = solve_skewed_vortex_rotor(rotor, flight, case.environment, numerics, panels=16, phases=3)
+    ax = solve_vortex_rotor(rotor, dataclasses.replace(case.flight, velocity=V), case.environment, numerics, panels=16)
+    assert sk.solution.thrust == pytest.approx(ax.solution.thrust, rel=1e-6)
+    assert sk.solution.power == pytest.approx(ax.solution.power, rel=1e-6)
+    assert np.ptp(sk.gamma, axis=0).max() < 1e-6 * sk.gamma.max()
+
+
+def test_skewed_wake_gives_the_fore_aft_gradient_by_itself():
+    # a propeller at 20 deg incidence: the wake trailing aft induces more downwash over the rear of the
+    # disk, which unloads it: a pitching moment My against the advancing blade's Mx (of the sign the
+    # momentum model's Coleman and Pitt-Peters gradients give), the wake skew angle near
+    # atan(mu / lambda), and the thrust rising with incidence as the momentum model's does
+    case = load_case(APC)
+    rotor = case.rotors[0]
+    V = 0.5 * rotor.rpm / 60.0 * 2.0 * rotor.radius
+    numerics = WakeNumerics(turns=2.0, per_turn=24)
+    out = {}
+    for deg in (10.0, 20.0):
+        flight = dataclasses.replace(case.flight, velocity=V, inflow_angle=math.radians(deg))
+        out[deg] = solve_skewed_vortex_rotor(rotor, flight, case.environment, numerics, panels=16, phases=3)
+        pp = solve(rotor.replace(inflow_gradient="pitt_peters"), flight, case.environment)
+        s = out[deg].solution
+        assert s.hub_moment[0] > 0.0 and np.sign(s.hub_moment[1]) == np.sign(pp.hub_moment[1]) == -1.0
+        assert np.sign(s.hub_force[1]) == np.sign(pp.hub_force[1])
+        mu, lam = V * math.sin(math.radians(deg)), V * math.cos(math.radians(deg))
+        assert math.degrees(out[deg].skew_angle) == pytest.approx(math.degrees(math.atan2(mu, lam)), abs=1.5)
+    assert out[10.0].solution.thrust < out[20.0].solution.thrust
 
 
 def test_peak_vertex_recovers_a_parabolas_vertex():

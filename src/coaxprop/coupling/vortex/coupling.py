@@ -116,6 +116,7 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
     gamma = None
     conv = [climb / (upper.omega * upper.radius), climb / (lower.omega * lower.radius)]
     hover_u = math.sqrt(max(thrust_coefficient(layout(upper, 2), environment, thrust_u), 1e-8) / 2.0)
+    lam_u, lam_l = conv  # the climb ratios (the contraction's scale)
     accel: Anderson | None = None
     history: dict[str, list[float]] = {
         k: [] for k in ("r_c_R", "U_uzadd_m_s", "upper_thrust_N", "lower_thrust_N", "upper_torque_Nm",
@@ -126,8 +127,8 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
         bu, bl = layout(upper, options.vortex_panels), layout(lower, options.vortex_panels)
         gu = gamma[:bu.r.size] if gamma is not None else np.zeros(bu.r.size)
         gl = gamma[bu.r.size:] if gamma is not None else np.zeros(bl.r.size)
-        shape_u = shape_of(upper, environment, bu, thrust_u, gu, conv[0], numerics.far_wake_descent)
-        shape_l = shape_of(lower, environment, bl, thrust_l, gl, conv[1], numerics.far_wake_descent)
+        shape_u = shape_of(upper, environment, bu, thrust_u, gu, conv[0], numerics.far_wake_descent, free_axial=lam_u)
+        shape_l = shape_of(lower, environment, bl, thrust_l, gl, conv[1], numerics.far_wake_descent, free_axial=lam_l)
         psi_l = -index if index is not None else 0.0
         wake_u = make_wake(upper, environment, bu, shape_u, gu, 0.0, 0.0, numerics)
         wake_l = make_wake(lower, environment, bl, shape_l, gl, options.spacing, psi_l, numerics)
@@ -146,8 +147,8 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
         cross_u = _disk_mean(bu, infl[(0, 1)][0] @ solved[n_u:]) if options.coupling else 0.0
         cross_l = _disk_mean(bl, infl[(1, 0)][0] @ solved[:n_u]) if options.coupling else 0.0
         conv_new = [(climb + cross_u) / (upper.omega * upper.radius), (climb + cross_l) / (lower.omega * lower.radius)]
-        cross = crossing(shape_of(upper, environment, bu, Tu, solved[:n_u], conv_new[0]), upper.radius,
-                         options.spacing)
+        shape_now = shape_of(upper, environment, bu, Tu, solved[:n_u], conv_new[0], free_axial=lam_u)
+        cross = crossing(shape_now, upper.radius, options.spacing)
         _record(history, cross[0], cross_u, Tu, Tl, Qu, Ql, upper, lower)
         # the wake's parameters: thrusts, convection ratios and the circulations its shape is built from
         p_new = np.r_[Tu, Tl, conv_new, solved]
@@ -250,7 +251,8 @@ def _solution(upper, lower, o, env, bu, bl, els, gamma, infl, climb, cross, conv
     s_u = rotor_solution(upper, env, bu, els[0], arr_u, Tu, Qu, free)
     s_l = rotor_solution(lower, env, bl, els[1], arr_l, Tl, Ql, free)
     CT_u = thrust_coefficient(bu, env, Tu)
-    psi_land = crossing(shape_of(upper, env, bu, Tu, gu, climb / (upper.omega * upper.radius)), upper.radius,
+    lam = climb / (upper.omega * upper.radius)
+    psi_land = crossing(shape_of(upper, env, bu, Tu, gu, lam, free_axial=lam), upper.radius,
                         o.spacing)[1]
     own_l = _disk_mean(bl, infl[(1, 1)][0] @ gl)
     return VortexCoaxialSolution(upper=s_u, lower=s_l, options=o, contraction=Contraction(cross[0], cross[1]),

@@ -49,9 +49,12 @@ class WakeShape:
     r_peak: float
     far_rates: tuple = ()  # each trailer's descent per radian over R beyond the first blade passage, () for Landgrebe's
     tip_share: tuple = ()  # each trailer's weight of the tip vortex's path against the sheet's
+    inplane: float = 0.0  # the in-plane freestream over Omega R, mu (oblique flow)
+    free_axial: float = 0.0  # the axial freestream over Omega R, lambda_c (climb; the contraction's scale)
 
 
-def force_free_far_rates(strength, blades: int, omega: float, radius: float, convection: float) -> np.ndarray:
+def force_free_far_rates(strength, blades: int, omega: float, radius: float, convection: float,
+                         inplane: float = 0.0) -> np.ndarray:
     """Descent per radian of wake age over R of every trailer in the far wake, where each trailer moves
     with the mean of the axial velocities just inside and outside it (the force-free far wake of
     stacked vortex cylinders, Betz's condition for a wake that carries no load).
@@ -64,18 +67,34 @@ def force_free_far_rates(strength, blades: int, omega: float, radius: float, con
         rate_k = lambda + U_k + c_k / (4 pi rate_k),  i.e.  rate_k = (b + sqrt(b^2 + c_k / pi)) / 2,  b = lambda + U_k,
 
     solved from the tip inward (U_tip = 0). For one trailer of a uniformly loaded rotor in hover,
-    c = 2 pi CT and rate = sqrt(CT / 2): the momentum-theory induced velocity, the far-wake velocity
+    c = 2 pi CT and rate = sqrt(CT / 2): the momentum-theory induced velocity, the far wake velocity
     inside twice that. strength (n_t,) [m^2/s] ordered root to tip (trailer b carries
     Gamma_b-1 - Gamma_b, the tip's the tip panel's circulation).
+
+    In oblique flow (inplane = mu, the in-plane freestream over Omega R) the wake is a skewed cylinder
+    whose turns lie 2 pi R sqrt(rate^2 + mu^2) apart along its axis, so its jump (along the rotor axis)
+    is c_k / (2 pi sqrt(rate_k^2 + mu^2)) (Coleman, Feingold & Stempin 1945: the jump of a skewed
+    cylinder of tangential vorticity) and rate_k = b + c_k / (4 pi sqrt(rate_k^2 + mu^2)), solved by
+    Newton's method (the left side minus the right rises with rate_k); the same as above at mu = 0.
     """
     c = blades * np.asarray(strength, dtype=float) / (omega * radius**2)
     rate = np.zeros(c.size)
     inside = 0.0
     floor = 1e-3 + max(convection, 0.0)
+    mu2 = inplane * inplane
     for k in range(c.size - 1, -1, -1):
         b = convection + inside
-        rate[k] = max(0.5 * (b + math.sqrt(max(b * b + c[k] / math.pi, 0.0))), floor)
-        inside += c[k] / (2.0 * math.pi * rate[k])
+        x = max(0.5 * (b + math.sqrt(max(b * b + c[k] / math.pi, 0.0))), floor)
+        if mu2 > 0.0:
+            for _ in range(30):
+                q = math.sqrt(x * x + mu2)
+                f = x - b - c[k] / (4.0 * math.pi * q)
+                x_new = max(x - f / (1.0 + c[k] * x / (4.0 * math.pi * q**3)), 0.5 * x, floor)
+                if abs(x_new - x) <= 1e-14 * x:
+                    break
+                x = x_new
+        rate[k] = x
+        inside += c[k] / (2.0 * math.pi * math.sqrt(x * x + mu2))
     return rate
 
 
@@ -128,9 +147,31 @@ def tip_descent_rates(shape: WakeShape) -> tuple[float, float]:
     return s1, s2
 
 
-def tip_contraction(CT: float, age) -> np.ndarray:
-    """r_tip / R at wake age [rad] (Landgrebe)."""
-    return LANDGREBE_A + (1.0 - LANDGREBE_A) * np.exp(-(0.145 + 27.0 * max(CT, 0.0)) * np.asarray(age, float))
+def tip_contraction(CT: float, age, scale: float = 1.0) -> np.ndarray:
+    """r_tip / R at wake age [rad] (Landgrebe), the contraction 1 - A times scale (contraction_scale)."""
+    amplitude = (1.0 - LANDGREBE_A) * scale
+    return 1.0 - amplitude + amplitude * np.exp(-(0.145 + 27.0 * max(CT, 0.0)) * np.asarray(age, float))
+
+
+def contraction_scale(CT: float, free_axial: float, inplane: float) -> float:
+    """Landgrebe's hover contraction scaled to a freestream by momentum theory's: the far wake's
+    radius over R is sqrt(|V + v| / |V + 2 v|) (V = (mu, lambda_c) the freestream, v = lambda_i along the
+    axis, Glauert's lambda_i = CT / (2 sqrt(mu^2 + (lambda_c + lambda_i)^2))), 1 / sqrt 2 in hover, so
+
+        scale = (1 - sqrt(|V + v| / |V + 2 v|)) / (1 - 1 / sqrt 2),
+
+    1 in hover, falling to 0 as the freestream outgrows the induced velocity (a propeller in cruise)."""
+    CT, mu, lc = max(CT, 0.0), abs(inplane), max(free_axial, 0.0)
+    if mu == 0.0 and lc == 0.0:
+        return 1.0
+    li = math.sqrt(CT / 2.0)
+    for _ in range(60):
+        li_new = CT / (2.0 * math.sqrt(mu * mu + (lc + li) ** 2))
+        if abs(li_new - li) <= 1e-14:
+            break
+        li = 0.5 * (li + li_new)
+    ratio = math.sqrt(math.hypot(mu, lc + li) / math.hypot(mu, lc + 2.0 * li)) if li > 0.0 else 1.0
+    return (1.0 - ratio) / (1.0 - math.sqrt(0.5))
 
 
 def trailer_paths(release_r, radius: float, shape: WakeShape, age):
@@ -152,7 +193,7 @@ def trailer_paths(release_r, radius: float, shape: WakeShape, age):
     first_rate = (w * s1 + (1.0 - w) * q1) * np.ones_like(r0)
     later_rate = (w * s2 + (1.0 - w) * q2) * np.ones_like(r0)
     z = (first_rate * first + later_rate * later) * radius
-    r = r0 * tip_contraction(shape.CT, age)
+    r = r0 * tip_contraction(shape.CT, age, contraction_scale(shape.CT, shape.free_axial, shape.inplane))
     rate = (later_rate if age[0, -1] > psi_b else first_rate)[:, 0] * radius
     return r, z, rate
 
@@ -169,4 +210,4 @@ def crossing(shape: WakeShape, radius: float, distance: float) -> tuple[float, f
         age = psi_b + (h - s1 * psi_b) / s2
     else:
         return math.nan, math.inf
-    return float(tip_contraction(shape.CT, age)), age
+    return float(tip_contraction(shape.CT, age, contraction_scale(shape.CT, shape.free_axial, shape.inplane))), age

@@ -37,8 +37,10 @@ from coaxprop.errors import ConvergenceError
 
 NEWTON_TOLERANCE = 1e-11  # on Gamma, relative to Omega R^2 of each rotor
 NEWTON_ITERATIONS = 40
+STEP_LIMIT = 0.05  # the largest change of a circulation in one Newton step, over Omega R^2
 BACKTRACKS = 8  # step halvings before a Newton step is taken whatever the residual
-CONTINUATION = (0.5, 0.7, 0.85, 0.95, 1.0)  # pitch fractions of the fallback start
+CONTINUATION = (0.5, 0.7, 0.85, 0.95, 1.0)  # pitch (then induction) fractions of the fallback starts
+SPURIOUS_SPEED = 2.0
 
 
 @dataclass(frozen=True)
@@ -122,14 +124,22 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
         Gt[cuts[i]:cuts[i + 1], cuts[j]:cuts[j + 1]] = g[1]
     uz0 = np.concatenate([np.asarray(b[0], float) for b in base])
     ut0 = np.concatenate([np.asarray(b[1], float) for b in base])
-    gamma = None if gamma0 is None else _newton(blades, env, cuts, (uz0, ut0), (Gz, Gt), gamma0)
+    fastest = max(float(np.max(np.hypot(uz0, ut0))), 1e-300)
+    gamma = None if gamma0 is None else _newton(blades, env, cuts, (uz0, ut0), (Gz, Gt), gamma0, fastest)
     if gamma is None:
         # without a start, or from a start on the stalled side of cl_max (a polar falling beyond it makes
         # the lifting line's solution non-unique): continue from the attached flow of smaller pitches
         gamma = np.zeros(n)
         for t in CONTINUATION:
             pitched = [dataclasses.replace(bl, pitch=t * bl.pitch) for bl in blades]
-            gamma = _newton(pitched, env, cuts, (uz0, ut0), (Gz, Gt), gamma)
+            gamma = _newton(pitched, env, cuts, (uz0, ut0), (Gz, Gt), gamma, fastest)
+            if gamma is None:
+                break
+    if gamma is None:
+        # or from the blade elements without any induction (a unique state) to the full wake's
+        gamma = np.zeros(n)
+        for t in CONTINUATION:
+            gamma = _newton(blades, env, cuts, (uz0, ut0), (t * Gz, t * Gt), gamma, fastest)
             if gamma is None:
                 break
     if gamma is None:
@@ -146,8 +156,11 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     return gamma, out
 
 
-def _newton(blades, env, cuts, arriving, influence, gamma0):
-    """Newton's method on Gamma - Gamma'(G Gamma) = 0 from gamma0 (None: zero); None if it does not converge."""
+def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = math.inf):
+    """Newton's method on Gamma - Gamma'(G Gamma) = 0 from gamma0 (None: zero); None if it does not converge,
+    or converges to the spurious state where a circulation induces at its own control point (next to its
+    trailer) a flow over SPURIOUS_SPEED times the largest arriving speed `fastest` that sustains it (post-stall
+    lift at alpha near -90 deg)."""
     uz0, ut0 = arriving
     Gz, Gt = influence
     sizes = np.diff(cuts)
@@ -178,7 +191,7 @@ def _newton(blades, env, cuts, arriving, influence, gamma0):
         except np.linalg.LinAlgError:
             raise ConvergenceError("vortex wake: singular lifting-line Jacobian") from None
         big = np.max(np.abs(step) / scale)
-        step = step * min(1.0, 0.05 / big) if big > 0.0 else step
+        step = step * min(1.0, STEP_LIMIT / big) if big > 0.0 else step
         # backtracking: a polar with a kink (stall at cl_max) makes the full step cycle between two states
         norm = np.max(np.abs(res) / scale)
         for _ in range(BACKTRACKS):
@@ -191,7 +204,10 @@ def _newton(blades, env, cuts, arriving, influence, gamma0):
         res, g1, uz, ut = trial
     else:
         return None
+    if np.max(np.hypot(uz, ut)) > SPURIOUS_SPEED * fastest:
+        return None
     return gamma
+
 
 
 def totals(blade: LiftingBlade, el: Elements) -> tuple[float, float]:

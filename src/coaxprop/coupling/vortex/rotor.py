@@ -65,10 +65,12 @@ def axial_speed(rotor: Rotor, state: FlightState, key: str) -> float:
 
 
 def shape_of(rotor: Rotor, env: Environment, blade: LiftingBlade, thrust: float, gamma, convection: float,
-             far_wake: str = "force_free") -> WakeShape:
+             far_wake: str = "force_free", *, free_axial: float = 0.0, inplane: float = 0.0) -> WakeShape:
     """The WakeShape of the rotor at its thrust [N] and circulation (Landgrebe's parameters); beyond
     the first blade passage each trailer descends as the force-free far wake of its circulation
-    (geometry.force_free_far_rates) unless far_wake is "landgrebe" (or the circulation is still zero)."""
+    (geometry.force_free_far_rates) unless far_wake is "landgrebe" (or the circulation is still zero).
+    free_axial, inplane: the freestream's axial and in-plane speeds over Omega R (the contraction's
+    scale, the skewed far wake's spacing)."""
     CT = thrust_coefficient(blade, env, thrust)
     peak = outer_peak(blade.r, gamma)
     g = np.asarray(gamma, dtype=float)
@@ -79,10 +81,11 @@ def shape_of(rotor: Rotor, env: Environment, blade: LiftingBlade, thrust: float,
         kj = env.density * rotor.blade.blades * rotor.omega * float(np.sum(g * blade.r * blade.dr))
         g = g * (thrust / kj if kj > 0.0 else 1.0)
         strength = np.r_[0.0, g] - np.r_[g, 0.0]  # trailer b carries Gamma_b-1 - Gamma_b
-        far = tuple(force_free_far_rates(strength, rotor.blade.blades, rotor.omega, rotor.radius, convection))
+        far = tuple(force_free_far_rates(strength, rotor.blade.blades, rotor.omega, rotor.radius, convection, inplane))
     share = tuple(tip_shares(blade.rb, blade.r, gamma)) if np.any(g) else ()
     return WakeShape(CT=max(CT, 1e-6), sigma=rotor.blade.solidity(), twist_deg_per_R=rotor_twist_rate_deg(rotor),
-                     blades=rotor.blade.blades, convection=convection, r_peak=peak, far_rates=far, tip_share=share)
+                     blades=rotor.blade.blades, convection=convection, r_peak=peak, far_rates=far, tip_share=share,
+                     inplane=inplane, free_axial=free_axial)
 
 
 def outer_peak(r, gamma) -> float:
@@ -167,7 +170,7 @@ def solve_vortex_rotor(rotor: Rotor, state: FlightState = FlightState(), environ
     solved = None
     CT = math.nan
     for it in range(1, GEOMETRY_ITERATIONS + 1):
-        shape = shape_of(rotor, environment, blade, CT_wake * q, gamma, lam, numerics.far_wake_descent)
+        shape = shape_of(rotor, environment, blade, CT_wake * q, gamma, lam, numerics.far_wake_descent, free_axial=lam)
         wake = make_wake(rotor, environment, blade, shape, gamma, 0.0, 0.0, numerics)
         g = influence_on(wake, blade, rotor.rotation_sign, 0.0, [0.0])
         solved, (el,) = solve_circulation([blade], environment, base, {(0, 0): g}, solved)
