@@ -46,7 +46,7 @@ GEOMETRY_TOLERANCE = 1e-6  # the wake geometry's parameters settle to this (rela
 TRIM_TOLERANCE = 1e-12
 
 
-CROSS_SUBPOINTS = 4  # the other rotor's wake is felt as the mean over this many radii across each panel
+CROSS_SUBPOINTS = 4  # the upper wake is felt on the lower blades as the mean over this many radii across each panel
 
 
 @dataclass(frozen=True)
@@ -139,7 +139,7 @@ def solve_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, st
                 (1, 1): influence_on(wake_l, bl, sl, options.spacing, [psi_l])}
         if options.coupling:
             infl[(1, 0)] = influence_on(wake_u, bl, sl, options.spacing, at_l, CROSS_SUBPOINTS)
-            infl[(0, 1)] = influence_on(wake_l, bu, su, 0.0, at_u, CROSS_SUBPOINTS)
+            infl[(0, 1)] = influence_on(wake_l, bu, su, 0.0, at_u)  # the lower wake stays below the upper disk
         upper, lower, solved, els, jac = _trimmed(trim, upper, lower, options, environment, climb, infl, solved, jac)
         bu, bl = layout(upper, options.vortex_panels), layout(lower, options.vortex_panels)
         (Tu, Qu), (Tl, Ql) = totals(bu, els[0]), totals(bl, els[1])
