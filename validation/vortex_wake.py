@@ -1,7 +1,9 @@
 """The prescribed vortex wake (docs/vortex-wake.md): Harrington rotor 1 alone against its measured
 CT-CP and BEMT, the induced power factor; the coaxial pair at CT = 0.004, torque-balanced, against
 Leishman's free-vortex spanwise loads next to the momentum model; co-rotating stacks over index angle
-and spacing against counter-rotation at equal total thrust; convergence in the wake's numerics.
+and spacing against counter-rotation at equal total thrust; convergence in the wake's numerics; the APC
+10x5 propeller at incidence in its skewed wake against the momentum model's Coleman and Pitt-Peters
+inflow gradients.
 
     python validation/vortex_wake.py       # writes validation/out/vortex_wake_*.csv and docs/img/vortex_*.png
 """
@@ -22,6 +24,7 @@ from coaxprop.coupling.coaxial.iteration import solve_coaxial
 from coaxprop.coupling.coaxial.metrics import coaxial_metrics
 from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
 from coaxprop.coupling.vortex.rotor import solve_vortex_rotor
+from coaxprop.coupling.vortex.skewed import solve_skewed_vortex_rotor
 from coaxprop.coupling.vortex.wake import WakeNumerics
 from coaxprop.errors import ConvergenceError
 
@@ -126,7 +129,10 @@ def stacks(plt):
     case = load_case(CASES / "harrington_rotor1_coaxial.toml")
     up, lo = case.rotors
     R = up.radius
-    base = replace(coaxial_options(case, up), interference="vortex_wake", trim="none", thrust=None)
+    # 72 segments per turn: with 36 the steady pair's loads wiggle by 0.1 % with a 10 deg period (the
+    # segments' kinks passing the lower blades)
+    base = replace(coaxial_options(case, up), interference="vortex_wake", trim="none", thrust=None,
+                   wake_segments_per_turn=72)
     rows = []
     for h in (0.186, 0.5):
         for deg in range(0, 180, 15):
@@ -187,7 +193,7 @@ def convergence():
     rows = []
     for key, values in (("wake_turns", (2.0, 4.0, 8.0)), ("wake_segments_per_turn", (18, 36, 72)),
                         ("core_radius_c", (0.05, 0.1, 0.2)), ("wake_phases", (4, 8, 16)),
-                        ("vortex_panels", (20, 30, 45)), ("tolerance", (1e-6, 1e-9, 1e-10))):
+                        ("vortex_panels", (20, 30, 45, 60)), ("tolerance", (1e-6, 1e-9, 1e-10))):
         for val in values:
             t = time.perf_counter()
             c = solve_vortex_coaxial(up, lo, replace(o, **{key: val}), case.flight, case.environment)
@@ -199,6 +205,50 @@ def convergence():
                      CP=coefficients(single_at(4.0))[1] / coefficients(single_at(8.0))[1] - 1.0,
                      thrust_share_upper="", wake_crossing_r_R="", passes="", seconds=""))
     write("vortex_wake_convergence.csv", rows)
+    return rows
+
+
+def oblique(plt):
+    """The APC 10x5 (tests/data) at J = 0.5 and incidence 5-60 deg: the skewed vortex wake (12 phases per
+    blade passage, 72 segments per turn) against BEMT with the Coleman and Pitt-Peters gradients."""
+    case = load_case(ROOT / "tests" / "data" / "apce_10x5_5400rpm.toml")
+    rotor = case.rotors[0]
+    V = 0.5 * rotor.rpm / 60.0 * 2.0 * rotor.radius
+    rows = []
+    for deg in (5.0, 10.0, 20.0, 30.0, 40.0, 60.0):
+        flight = replace(case.flight, velocity=V, inflow_angle=math.radians(deg))
+        sols = {}
+        try:
+            sk = solve_skewed_vortex_rotor(rotor, flight, case.environment, WakeNumerics(per_turn=72), phases=12)
+            sols["vortex_wake"] = sk.solution
+        except ConvergenceError as e:
+            print(f"   incidence {deg:g} deg: {e}")
+        for g in ("coleman", "pitt_peters"):
+            sols[g] = solve(rotor.replace(inflow_gradient=g), flight, case.environment)
+        for model, s in sols.items():
+            (H, Y), (Mx, My) = s.hub_force, s.hub_moment
+            rows.append(dict(model=model, incidence_deg=deg, thrust_N=s.thrust, power_W=s.power, H_N=H, Y_N=Y,
+                             Mx_Nm=Mx, My_Nm=My, minus_My_over_Mx=-My / Mx, Y_over_H=Y / H))
+    write("vortex_wake_oblique.csv", rows)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for model, style in (("vortex_wake", "b-s"), ("coleman", "C0--o"), ("pitt_peters", "r--^")):
+        sel = [x for x in rows if x["model"] == model]
+        x = [r["incidence_deg"] for r in sel]
+        axes[0].plot(x, [r["minus_My_over_Mx"] for r in sel], style, ms=4, label=model.replace("_", " "))
+        axes[1].plot(x, [r["Y_over_H"] for r in sel], style, ms=4, label=model.replace("_", " "))
+    axes[0].set_ylabel("-My / Mx"), axes[1].set_ylabel("Y / H")
+    for ax in axes:
+        ax.set_xlabel("incidence [deg]"), ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8), axes[0].set_title("APC 10x5, 5400 rpm, J = 0.5: skewed-wake moment")
+    axes[1].set_title("side force over normal force")
+    save(fig, "vortex_oblique_moments.png")
+    phases = []
+    for ph in (3, 6, 12):
+        flight = replace(case.flight, velocity=V, inflow_angle=math.radians(20.0))
+        s = solve_skewed_vortex_rotor(rotor, flight, case.environment, WakeNumerics(per_turn=72), phases=ph).solution
+        phases.append(dict(phases=ph, minus_My_over_Mx=-s.hub_moment[1] / s.hub_moment[0],
+                           Y_over_H=s.hub_force[1] / s.hub_force[0], thrust_N=s.thrust))
+    write("vortex_wake_oblique_phases.csv", phases)
     return rows
 
 
@@ -235,6 +285,7 @@ def main():
     stacks(plt)
     equal_thrust()
     convergence()
+    oblique(plt)
 
 
 if __name__ == "__main__":
