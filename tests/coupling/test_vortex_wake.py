@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -20,7 +21,7 @@ from coaxprop.coupling.vortex.core_model import core_radius, vatistas_factor, va
 from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
 from coaxprop.coupling.vortex.geometry import WakeShape, crossing, force_free_far_rates, trailer_paths
 from coaxprop.coupling.vortex.rotor import solve_vortex_rotor
-from coaxprop.coupling.vortex.skewed import solve_skewed_vortex_rotor
+from coaxprop.coupling.vortex.skewed import skewed_influence, solve_skewed_vortex_rotor
 from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 
 DATA = Path(__file__).resolve().parents[2] / "src" / "coaxprop" / "data"
@@ -153,6 +154,30 @@ def test_single_rotor_converges_at_high_collective():
                             case.environment).solution.thrust for c in (10.0, 12.0, 14.0, 16.0, 18.0)]
     assert T[0] < T[1] < T[2] < T[3] < T[4]
     assert T[4] - T[3] < T[3] - T[2]
+
+
+def test_skewed_uniform_wake_gives_colemans_gradient(monkeypatch):
+    # Uniform Gamma = 1 on 32 blades in a rigid uncontracted helix carried by the in-plane flow mu and the
+    # descent lambda: a skewed vortex cylinder, chi = atan(mu / lambda), whose turns lie 2 pi sqrt(lambda^2 +
+    # mu^2) apart along its axis (R = Omega = 1). At the disk the induced axial velocity is about
+    # gamma / 2 = B / (4 pi sqrt(lambda^2 + mu^2)) and rises towards the wake's side as 1 + k (x / R),
+    # k = tan(chi / 2) (Coleman, Feingold & Stempin 1945). 12 turns without the closing cylinders.
+    monkeypatch.setattr(geometry, "tip_contraction",
+                        lambda CT, age, scale=1.0: np.ones_like(np.asarray(age, dtype=float)))
+    B, lam, chi = 32, 0.05, math.radians(30.0)
+    mu = lam * math.tan(chi)
+    shape = WakeShape(CT=0.0, sigma=1.0, twist_deg_per_R=0.0, blades=B, convection=lam, r_peak=0.0)
+    rb = np.linspace(0.02, 1.0, 8)
+    wake = RotorWake(s=1, z0=0.0, psi0=0.0, rb=rb, radius=1.0, shape=shape, omega=1.0, nu=1e-5, tip_chord=0.01,
+                     gamma_core=0.0, numerics=WakeNumerics(turns=12, per_turn=72, core_radius_c=0.01, far_wake=False,
+                                                           far_wake_descent="landgrebe"))
+    r = 0.5 * (rb[1:] + rb[:-1])
+    G = skewed_influence(wake, SimpleNamespace(r=r), np.array([mu, 0.0, lam]), 1)
+    w = (G[0] @ np.ones(G.shape[2])).reshape(B, r.size)
+    i = int(np.argmin(np.abs(r - 0.5)))
+    rear, front = w[0, i], w[B // 2, i]  # the blade at psi = 0 points along the in-plane flow, to the wake
+    assert np.mean(w[:, i]) == pytest.approx(B / (4.0 * math.pi * math.hypot(lam, mu)), rel=0.03)
+    assert (rear - front) / (rear + front) / r[i] == pytest.approx(math.tan(0.5 * chi), rel=0.12)
 
 
 def test_skewed_wake_at_vanishing_incidence_is_the_axial_wake():
