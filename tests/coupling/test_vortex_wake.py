@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -13,16 +14,19 @@ import pytest
 import coaxprop.coupling.vortex.geometry as geometry
 from coaxprop.case.parse import load_case
 from coaxprop.case.solve import coaxial_options
+from coaxprop.core.solver import solve
 from coaxprop.coupling.coaxial.wake import landgrebe_contraction, landgrebe_wake_age
 from coaxprop.coupling.vortex.biot_savart import grouped_velocity, segment_velocity
 from coaxprop.coupling.vortex.core_model import core_radius, vatistas_factor, vatistas_swirl
 from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
 from coaxprop.coupling.vortex.geometry import WakeShape, crossing, force_free_far_rates, trailer_paths
 from coaxprop.coupling.vortex.rotor import solve_vortex_rotor
+from coaxprop.coupling.vortex.skewed import skewed_influence, solve_skewed_vortex_rotor
 from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 
 DATA = Path(__file__).resolve().parents[2] / "src" / "coaxprop" / "data"
 MEASURED = Path(__file__).resolve().parents[1] / "data" / "harrington_rotor1_single_hover.csv"
+APC = Path(__file__).resolve().parents[1] / "data" / "apce_10x5_5400rpm.toml"
 
 
 def test_straight_segment_matches_its_closed_form():
@@ -95,7 +99,8 @@ def test_uniform_circulation_in_a_rigid_momentum_wake_gives_the_actuator_disk(mo
     # induction at the disk is gamma / 2 = v_h (far wake 2 v_h); with few blades the lifting line sees
     # more near the root trailer, so only the span from 0.36 R to the panel before the tip is checked.
     # R = Omega = 1, Gamma = 1.
-    monkeypatch.setattr(geometry, "tip_contraction", lambda CT, age: np.ones_like(np.asarray(age, dtype=float)))
+    monkeypatch.setattr(geometry, "tip_contraction",
+                        lambda CT, age, scale=1.0: np.ones_like(np.asarray(age, dtype=float)))
     lam = 0.05
     shape = WakeShape(CT=0.0, sigma=1.0, twist_deg_per_R=0.0, blades=blades, convection=lam, r_peak=0.0)
     rb = np.linspace(0.2, 1.0, 21)
@@ -141,11 +146,98 @@ def test_lifting_line_tip_circulation_falls_with_the_tip_panel():
 
 
 def test_single_rotor_converges_at_high_collective():
-    # 12 and 14 deg used to cycle between two Newton iterates (the polar's stall kink)
+    # 12 and 14 deg used to cycle between two Newton iterates (the polar's stall kink); at 16 deg the
+    # Newton iteration from zero circulation ran onto the stalled branch (the analytic polar falls beyond
+    # cl_max at 14 deg): thrust rises with collective and flattens once the outboard sections stall
     case = load_case(DATA / "harrington_rotor1_single.toml")
     T = [solve_vortex_rotor(case.rotors[0].replace(collective=math.radians(c)), case.flight,
-                            case.environment).solution.thrust for c in (10.0, 12.0, 14.0)]
-    assert T[0] < T[1] < T[2]
+                            case.environment).solution.thrust for c in (10.0, 12.0, 14.0, 16.0, 18.0)]
+    assert T[0] < T[1] < T[2] < T[3] < T[4]
+    assert T[4] - T[3] < T[3] - T[2]
+
+
+def test_skewed_uniform_wake_gives_colemans_gradient(monkeypatch):
+    # Uniform Gamma = 1 on 32 blades in a rigid uncontracted helix carried by the in-plane flow mu and the
+    # descent lambda: a skewed vortex cylinder, chi = atan(mu / lambda), whose turns lie 2 pi sqrt(lambda^2 +
+    # mu^2) apart along its axis (R = Omega = 1). At the disk the induced axial velocity is about
+    # gamma / 2 = B / (4 pi sqrt(lambda^2 + mu^2)) and rises towards the wake's side as 1 + k (x / R),
+    # k = tan(chi / 2) (Coleman, Feingold & Stempin 1945). 12 turns without the closing cylinders.
+    monkeypatch.setattr(geometry, "tip_contraction",
+                        lambda CT, age, scale=1.0: np.ones_like(np.asarray(age, dtype=float)))
+    B, lam, chi = 32, 0.05, math.radians(30.0)
+    mu = lam * math.tan(chi)
+    shape = WakeShape(CT=0.0, sigma=1.0, twist_deg_per_R=0.0, blades=B, convection=lam, r_peak=0.0)
+    rb = np.linspace(0.02, 1.0, 8)
+    wake = RotorWake(s=1, z0=0.0, psi0=0.0, rb=rb, radius=1.0, shape=shape, omega=1.0, nu=1e-5, tip_chord=0.01,
+                     gamma_core=0.0, numerics=WakeNumerics(turns=12, per_turn=72, core_radius_c=0.01, far_wake=False,
+                                                           far_wake_descent="landgrebe"))
+    r = 0.5 * (rb[1:] + rb[:-1])
+    G = skewed_influence(wake, SimpleNamespace(r=r), np.array([mu, 0.0, lam]), 1)
+    w = (G[0] @ np.ones(G.shape[2])).reshape(B, r.size)
+    i = int(np.argmin(np.abs(r - 0.5)))
+    rear, front = w[0, i], w[B // 2, i]  # the blade at psi = 0 points along the in-plane flow, to the wake
+    assert np.mean(w[:, i]) == pytest.approx(B / (4.0 * math.pi * math.hypot(lam, mu)), rel=0.03)
+    assert (rear - front) / (rear + front) / r[i] == pytest.approx(math.tan(0.5 * chi), rel=0.12)
+
+
+def test_skewed_wake_at_vanishing_incidence_is_the_axial_wake():
+    # the ring-lattice wake at M azimuths with no in-plane flow: every azimuth's circulation equal, the
+    # shed segments carry nothing, thrust and power those of the steady solver
+    case = load_case(APC)
+    rotor = case.rotors[0]
+    V = 0.5 * rotor.rpm / 60.0 * 2.0 * rotor.radius
+    numerics = WakeNumerics(turns=2.0, per_turn=24)
+    flight = dataclasses.replace(case.flight, velocity=V, inflow_angle=math.radians(1e-7))
+    sk = solve_skewed_vortex_rotor(rotor, flight, case.environment, numerics, panels=16, phases=3)
+    ax = solve_vortex_rotor(rotor, dataclasses.replace(case.flight, velocity=V), case.environment, numerics, panels=16)
+    assert sk.solution.thrust == pytest.approx(ax.solution.thrust, rel=1e-6)
+    assert sk.solution.power == pytest.approx(ax.solution.power, rel=1e-6)
+    assert np.ptp(sk.gamma, axis=0).max() < 1e-6 * sk.gamma.max()
+
+
+def test_skewed_wake_gives_the_fore_aft_gradient_by_itself():
+    # a propeller at 20 deg incidence: the wake trailing aft induces more downwash over the rear of the
+    # disk, which unloads it: a pitching moment My against the advancing blade's Mx (of the sign the
+    # momentum model's Coleman and Pitt-Peters gradients give), the wake skew angle near
+    # atan(mu / lambda), and the thrust rising with incidence as the momentum model's does
+    case = load_case(APC)
+    rotor = case.rotors[0]
+    V = 0.5 * rotor.rpm / 60.0 * 2.0 * rotor.radius
+    numerics = WakeNumerics(turns=2.0, per_turn=24)
+    out = {}
+    for deg in (10.0, 20.0):
+        flight = dataclasses.replace(case.flight, velocity=V, inflow_angle=math.radians(deg))
+        out[deg] = solve_skewed_vortex_rotor(rotor, flight, case.environment, numerics, panels=16, phases=3)
+        pp = solve(rotor.replace(inflow_gradient="pitt_peters"), flight, case.environment)
+        s = out[deg].solution
+        assert s.hub_moment[0] > 0.0 and np.sign(s.hub_moment[1]) == np.sign(pp.hub_moment[1]) == -1.0
+        assert np.sign(s.hub_force[1]) == np.sign(pp.hub_force[1])
+        mu, lam = V * math.sin(math.radians(deg)), V * math.cos(math.radians(deg))
+        assert math.degrees(out[deg].skew_angle) == pytest.approx(math.degrees(math.atan2(mu, lam)), abs=1.5)
+    assert out[10.0].solution.thrust < out[20.0].solution.thrust
+
+
+def test_peak_vertex_recovers_a_parabolas_vertex():
+    r = np.array([0.1, 0.3, 0.45, 0.7, 0.8, 0.95])
+    g = 2.0 - 5.0 * (r - 0.52) ** 2
+    assert geometry.peak_vertex(r, g) == pytest.approx((0.52, 2.0), rel=1e-12)
+
+
+def test_tip_shares_are_continuous_as_the_peak_moves_a_panel():
+    # the outermost peak of a circulation that shifts outward steadily passes several control points;
+    # the shares (0 inboard of the peak, 1 beyond the centroid of the outboard circulation) move by
+    # steps proportional to the shift, with no jump where the peak changes panel
+    edges = np.linspace(0.2, 1.0, 21)
+    r = 0.5 * (edges[1:] + edges[:-1])
+    shifts = np.linspace(0.0, 0.1, 201)
+    w = np.array([geometry.tip_shares(edges, r, np.sqrt(np.maximum(1.0 - r, 0.0)) * (r - 0.2 * r**2 + s * r**3))
+                  for s in shifts])
+    assert np.max(np.abs(np.diff(w, axis=0))) < 20.0 * (shifts[1] - shifts[0])
+    assert w[0, 0] == 0.0 and w[0, -1] == 1.0
+    # the centroid rule: Gamma = 1 on the panels up to 0.6 and 0.5 beyond, a plateau to the first control
+    # point (0.22): r_v = r_p + int_(r_p)^R Gamma dr / Gamma_p = 0.22 + 0.38 + 0.2 = 0.8
+    w = geometry.tip_shares(edges, r, np.where(r < 0.6, 1.0, 0.5))
+    assert np.allclose(w, np.clip((edges - 0.22) / (0.8 - 0.22), 0.0, 1.0), rtol=1e-12)
 
 
 def test_harrington_induced_power_factor_is_at_least_near_ideal():
