@@ -25,6 +25,7 @@ from coaxprop.coupling.coaxial.fields import place_lower
 from coaxprop.coupling.coaxial.options import CoaxialOptions
 from coaxprop.coupling.coaxial.trim import _Trim
 from coaxprop.coupling.vortex.coupling import (
+    CROSS_SUBPOINTS,
     VortexCoaxialSolution,
     _solution,
     _trimmed,
@@ -102,7 +103,8 @@ def solve_free_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, stat
     wakes = []
     for rot, b, g, T, c, z0, psi0 in ((up, bu, gamma[:n_u], start.upper.thrust, conv[0], 0.0, 0.0),
                                       (lo, bl, gamma[n_u:], start.lower.thrust, conv[1], o.spacing, psi_l)):
-        shape = shape_of(rot, env, b, T, g, c, numerics.far_wake_descent)
+        lam = climb / (rot.omega * rot.radius)
+        shape = shape_of(rot, env, b, T, g, c, numerics.far_wake_descent, free_axial=lam)
         wakes.append(with_core(freed(make_wake(rot, env, b, shape, g, z0, psi0, numerics)), g))
     shifts = [(0.0,), (0.0,)] if steady else [
         tuple(phase_azimuths(0.0, r.blade.blades, numerics.phases)) for r in (lo, up)]  # source: lower, upper
@@ -131,7 +133,7 @@ def solve_free_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOptions, stat
         infl = {(0, 0): influence_on(wakes[0], bu, su, 0.0, [0.0]),
                 (1, 1): influence_on(wakes[1], bl, sl, o.spacing, [psi_l])}
         if o.coupling:
-            infl[(1, 0)] = influence_on(wakes[0], bl, sl, o.spacing, at_l)
+            infl[(1, 0)] = influence_on(wakes[0], bl, sl, o.spacing, at_l, CROSS_SUBPOINTS)
             infl[(0, 1)] = influence_on(wakes[1], bu, su, 0.0, at_u)
         up, lo, gamma, els, jac = _trimmed(trim, up, lo, o, env, climb, infl, gamma, jac)
         bu, bl = layout(up, o.vortex_panels), layout(lo, o.vortex_panels)

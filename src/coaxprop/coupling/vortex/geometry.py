@@ -15,10 +15,11 @@ linear in the radius of release r_0:
 
 z downstream; lambda is Landgrebe's convection term: the climb ratio U_z / (Omega R) plus, in a
 coaxial pair, the other rotor's mean induced axial velocity at this rotor's disk over Omega R (a
-uniform convection, docs/vortex-wake.md). Trailers outboard of the peak of the bound circulation
-(the tip vortex's vorticity before it rolls up) follow the tip vortex's path, each contracting
-from its own radius, r = r_0 (r_tip / R); inboard ones follow the sheet and contract the same way
-(an assumption: Landgrebe gives the sheet's descent, not its contraction).
+uniform convection, docs/vortex-wake.md). A trailer descends at the blend w (tip vortex) + (1 - w)
+(sheet) of the two rates, w its share of the tip vortex (tip_shares: 0 inboard of the circulation's
+outermost peak, rising to 1 at the centroid of the vorticity outboard of it, where Betz's roll-up
+puts the tip vortex; a continuous function of the circulation), each contracting from its own radius,
+r = r_0 (r_tip / R) (an assumption: Landgrebe gives the sheet's descent, not its contraction).
 """
 from __future__ import annotations
 
@@ -37,7 +38,8 @@ class WakeShape:
     """What the prescribed wake depends on: the rotor's CT (own disk and tip speed), thrust-weighted
     solidity sigma, linear twist theta_tw [deg per R], blade count, the convection ratio lambda
     (climb plus the other rotor's induction, over Omega R) and the radius of the bound
-    circulation's peak r_peak [m] (where the tip vortex's vorticity starts)."""
+    circulation's peak r_peak [m] (where the tip vortex's vorticity starts); tip_share: each trailer's
+    share of the tip vortex's path (tip_shares), () for the switch at r_peak (outboard: the tip's)."""
 
     CT: float
     sigma: float
@@ -46,9 +48,13 @@ class WakeShape:
     convection: float
     r_peak: float
     far_rates: tuple = ()  # each trailer's descent per radian over R beyond the first blade passage, () for Landgrebe's
+    tip_share: tuple = ()  # each trailer's weight of the tip vortex's path against the sheet's
+    inplane: float = 0.0  # the in-plane freestream over Omega R, mu (oblique flow)
+    free_axial: float = 0.0  # the axial freestream over Omega R, lambda_c (climb; the contraction's scale)
 
 
-def force_free_far_rates(strength, blades: int, omega: float, radius: float, convection: float) -> np.ndarray:
+def force_free_far_rates(strength, blades: int, omega: float, radius: float, convection: float,
+                         inplane: float = 0.0) -> np.ndarray:
     """Descent per radian of wake age over R of every trailer in the far wake, where each trailer moves
     with the mean of the axial velocities just inside and outside it (the force-free far wake of
     stacked vortex cylinders, Betz's condition for a wake that carries no load).
@@ -61,19 +67,76 @@ def force_free_far_rates(strength, blades: int, omega: float, radius: float, con
         rate_k = lambda + U_k + c_k / (4 pi rate_k),  i.e.  rate_k = (b + sqrt(b^2 + c_k / pi)) / 2,  b = lambda + U_k,
 
     solved from the tip inward (U_tip = 0). For one trailer of a uniformly loaded rotor in hover,
-    c = 2 pi CT and rate = sqrt(CT / 2): the momentum-theory induced velocity, the far-wake velocity
+    c = 2 pi CT and rate = sqrt(CT / 2): the momentum-theory induced velocity, the far wake velocity
     inside twice that. strength (n_t,) [m^2/s] ordered root to tip (trailer b carries
     Gamma_b-1 - Gamma_b, the tip's the tip panel's circulation).
+
+    In oblique flow (inplane = mu, the in-plane freestream over Omega R) the wake is a skewed cylinder
+    whose turns lie 2 pi R sqrt(rate^2 + mu^2) apart along its axis, so its jump (along the rotor axis)
+    is c_k / (2 pi sqrt(rate_k^2 + mu^2)) (Coleman, Feingold & Stempin 1945: the jump of a skewed
+    cylinder of tangential vorticity) and rate_k = b + c_k / (4 pi sqrt(rate_k^2 + mu^2)), solved by
+    Newton's method (the left side minus the right rises with rate_k); the same as above at mu = 0.
     """
     c = blades * np.asarray(strength, dtype=float) / (omega * radius**2)
     rate = np.zeros(c.size)
     inside = 0.0
     floor = 1e-3 + max(convection, 0.0)
+    mu2 = inplane * inplane
     for k in range(c.size - 1, -1, -1):
         b = convection + inside
-        rate[k] = max(0.5 * (b + math.sqrt(max(b * b + c[k] / math.pi, 0.0))), floor)
-        inside += c[k] / (2.0 * math.pi * rate[k])
+        x = max(0.5 * (b + math.sqrt(max(b * b + c[k] / math.pi, 0.0))), floor)
+        if mu2 > 0.0:
+            for _ in range(30):
+                q = math.sqrt(x * x + mu2)
+                f = x - b - c[k] / (4.0 * math.pi * q)
+                x_new = max(x - f / (1.0 + c[k] * x / (4.0 * math.pi * q**3)), 0.5 * x, floor)
+                if abs(x_new - x) <= 1e-14 * x:
+                    break
+                x = x_new
+        rate[k] = x
+        inside += c[k] / (2.0 * math.pi * math.sqrt(x * x + mu2))
     return rate
+
+
+def tip_shares(edges, r, gamma) -> np.ndarray:
+    """Each trailer's share w of the tip vortex's path (the rest the sheet's), a continuous function of
+    the circulation (so the wake does not jump when the peak moves a panel).
+
+    The tip vortex rolls up from the vorticity outboard of the circulation's outermost peak (r_p,
+    Gamma_p: the vertex of the parabola through the peak panel and its neighbours) and sits at its
+    centroid (Betz), r_v = r_p + (1 / Gamma_p) int_(r_p)^R Gamma dr; a trailer at r_0 follows
+
+        w = clip((r_0 - r_p) / (r_v - r_p), 0, 1)
+
+    of the tip vortex's path: the sheet's inboard of the peak, the tip vortex's beyond the centroid.
+    edges (n + 1,) [m] the panel edges, r (n,) [m] the control radii, gamma (n,) the panels' circulation.
+    """
+    edges, r, g = (np.asarray(x, dtype=float) for x in (edges, r, gamma))
+    if not np.any(g > 0.0):
+        return np.ones(edges.size)
+    r_p, g_p = peak_vertex(r, g)
+    outboard = np.maximum(edges[1:] - np.maximum(edges[:-1], r_p), 0.0)
+    r_v = r_p + float(np.sum(g * outboard)) / g_p
+    width = max(r_v - r_p, 1e-6 * edges[-1])
+    return np.clip((edges - r_p) / width, 0.0, 1.0)
+
+
+def peak_vertex(r, gamma) -> tuple[float, float]:
+    """Radius [m] and value of the outermost maximum of the circulation (scanning in from the tip while it
+    rises), refined to the vertex of the parabola through it and its neighbours: where two neighbours are
+    equal both parabolas put it midway between them, so it moves continuously from panel to panel."""
+    g = np.asarray(gamma, dtype=float)
+    k = g.size - 1
+    while k > 0 and g[k - 1] >= g[k]:
+        k -= 1
+    if k == 0 or k == g.size - 1:
+        return float(r[k]), float(g[k])
+    x, y = r[k - 1:k + 2], g[k - 1:k + 2]
+    a, b, c = np.polyfit(x - x[1], y, 2)
+    if a >= 0.0:
+        return float(r[k]), float(g[k])
+    dx = float(np.clip(-b / (2.0 * a), x[0] - x[1], x[2] - x[1]))
+    return float(x[1] + dx), float(c + b * dx + a * dx * dx)
 
 
 def tip_descent_rates(shape: WakeShape) -> tuple[float, float]:
@@ -84,9 +147,31 @@ def tip_descent_rates(shape: WakeShape) -> tuple[float, float]:
     return s1, s2
 
 
-def tip_contraction(CT: float, age) -> np.ndarray:
-    """r_tip / R at wake age [rad] (Landgrebe)."""
-    return LANDGREBE_A + (1.0 - LANDGREBE_A) * np.exp(-(0.145 + 27.0 * max(CT, 0.0)) * np.asarray(age, float))
+def tip_contraction(CT: float, age, scale: float = 1.0) -> np.ndarray:
+    """r_tip / R at wake age [rad] (Landgrebe), the contraction 1 - A times scale (contraction_scale)."""
+    amplitude = (1.0 - LANDGREBE_A) * scale
+    return 1.0 - amplitude + amplitude * np.exp(-(0.145 + 27.0 * max(CT, 0.0)) * np.asarray(age, float))
+
+
+def contraction_scale(CT: float, free_axial: float, inplane: float) -> float:
+    """Landgrebe's hover contraction scaled to a freestream by momentum theory's: the far wake's
+    radius over R is sqrt(|V + v| / |V + 2 v|) (V = (mu, lambda_c) the freestream, v = lambda_i along the
+    axis, Glauert's lambda_i = CT / (2 sqrt(mu^2 + (lambda_c + lambda_i)^2))), 1 / sqrt 2 in hover, so
+
+        scale = (1 - sqrt(|V + v| / |V + 2 v|)) / (1 - 1 / sqrt 2),
+
+    1 in hover, falling to 0 as the freestream outgrows the induced velocity (a propeller in cruise)."""
+    CT, mu, lc = max(CT, 0.0), abs(inplane), max(free_axial, 0.0)
+    if mu == 0.0 and lc == 0.0:
+        return 1.0
+    li = math.sqrt(CT / 2.0)
+    for _ in range(60):
+        li_new = CT / (2.0 * math.sqrt(mu * mu + (lc + li) ** 2))
+        if abs(li_new - li) <= 1e-14:
+            break
+        li = 0.5 * (li + li_new)
+    ratio = math.sqrt(math.hypot(mu, lc + li) / math.hypot(mu, lc + 2.0 * li)) if li > 0.0 else 1.0
+    return (1.0 - ratio) / (1.0 - math.sqrt(0.5))
 
 
 def trailer_paths(release_r, radius: float, shape: WakeShape, age):
@@ -99,15 +184,16 @@ def trailer_paths(release_r, radius: float, shape: WakeShape, age):
     s2: float | np.ndarray = s2_landgrebe
     root = math.sqrt(max(shape.CT, 0.0) / 2.0)
     q1, q2 = (r0 / radius) * SHEET_K1 * root + shape.convection, (r0 / radius) * SHEET_K2 * root + shape.convection
-    tip_like = r0 > shape.r_peak
+    w = (np.asarray(shape.tip_share, dtype=float)[:, None] if len(shape.tip_share)
+         else (r0 > shape.r_peak).astype(float))
     if len(shape.far_rates):
         q2 = s2 = np.asarray(shape.far_rates, dtype=float)[:, None]
     first = np.minimum(age, psi_b)
     later = np.maximum(age - psi_b, 0.0)
-    z = np.where(tip_like, s1 * first + s2 * later, q1 * first + q2 * later) * radius
-    r = r0 * tip_contraction(shape.CT, age)
-    later_rate = np.where(tip_like, s2, q2) * np.ones_like(r0)
-    first_rate = np.where(tip_like, s1, q1) * np.ones_like(r0)
+    first_rate = (w * s1 + (1.0 - w) * q1) * np.ones_like(r0)
+    later_rate = (w * s2 + (1.0 - w) * q2) * np.ones_like(r0)
+    z = (first_rate * first + later_rate * later) * radius
+    r = r0 * tip_contraction(shape.CT, age, contraction_scale(shape.CT, shape.free_axial, shape.inplane))
     rate = (later_rate if age[0, -1] > psi_b else first_rate)[:, 0] * radius
     return r, z, rate
 
@@ -124,4 +210,4 @@ def crossing(shape: WakeShape, radius: float, distance: float) -> tuple[float, f
         age = psi_b + (h - s1 * psi_b) / s2
     else:
         return math.nan, math.inf
-    return float(tip_contraction(shape.CT, age)), age
+    return float(tip_contraction(shape.CT, age, contraction_scale(shape.CT, shape.free_axial, shape.inplane))), age
