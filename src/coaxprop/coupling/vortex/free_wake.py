@@ -112,9 +112,11 @@ class FreeRotorWake(RotorWake):
         ok = (pitch > 0.0) & (a > 0.0)
         a_safe = np.where(ok, a, 1.0)
         gamma = np.where(ok, self.shape.blades / np.where(ok, pitch, 1.0), 0.0)
-        rho = np.hypot(points[:, 0], points[:, 1])[:, None]
+        ratio = np.hypot(points[:, 0], points[:, 1])[:, None] / a_safe[None, :]
+        # within rounding of the cylinder's radius its closed form's Pi term overflows: take the edge's value
+        ratio = np.where(np.abs(ratio - 1.0) < 1e-7, 1.0, ratio)
         h = z_end[None, :] - points[:, 2][:, None]
-        g = vortex_cylinder_axial(rho / a_safe[None, :], np.maximum(h, 0.0) / a_safe[None, :])
+        g = vortex_cylinder_axial(ratio, np.maximum(h, 0.0) / a_safe[None, :])
         return -self.s * 0.5 * gamma[None, :] * g * ok[None, :]
 
     def _far_wake_radial(self, points) -> np.ndarray:
