@@ -78,7 +78,7 @@ def coaxial_warnings(c: CoaxialSolution) -> list[str]:
                    f"slipstream mapping leaves out")
     if c.options.interference == "vortex_wake" and c.options.wake == "free":
         out.append("coaxial: the free vortex wake is new: on Harrington rotor 1 alone in hover its induced power "
-                   "factor is 0.98-1.08 at 36 segments per turn, and it is not converged in segments per turn "
+                   "factor is 0.98-1.05 at 36 segments per turn, and it is not converged in segments per turn "
                    "(1.19 at 72); its inboard sheet is prescribed (docs/vortex-wake.md, \"The free wake\"); "
                    "compare with wake = \"prescribed\" and interference = \"momentum\"")
     elif c.options.interference == "vortex_wake":
