@@ -6,7 +6,7 @@ from typing import Any
 
 from coaxprop.case.parse import load_case
 from coaxprop.case.solve import CaseSolution, solve_parsed
-from coaxprop.report.results import case_result, check_finite
+from coaxprop.report.results import case_result, check_finite, vortex_rotor_result
 from coaxprop.report.wingtip import wing_result, wingtip_result
 
 
@@ -46,6 +46,9 @@ def solution_result(sol: CaseSolution) -> dict:
     """The JSON result of a solved case: every rotor, the coaxial pair, and for a case with a
     [wing] the wing, its vortex and the propeller with and without it (report/wingtip.py)."""
     result = case_result(list(sol.rotors), list(sol.warnings), sol.coaxial, sol.trims)
+    for name, (induction, v) in (sol.vortex or {}).items():
+        result["rotors"][name]["induction"] = "vortex_wake"
+        result["rotors"][name]["vortex_wake"] = vortex_rotor_result(induction, v)
     if sol.wingtip is not None:
         result["wing"] = wing_result(sol.wingtip)
         result["wingtip"] = wingtip_result(sol.wingtip)

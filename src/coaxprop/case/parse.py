@@ -15,6 +15,7 @@ from coaxprop.case.formats.geometry_files import (
     read_rotor_file,
     resolve_geometry_path,
 )
+from coaxprop.case.induction import parse_induction, refuse_vortex_rotor
 from coaxprop.case.tables import Table, show
 from coaxprop.case.wing import parse_wing
 from coaxprop.core.blade import Blade, with_sections
@@ -64,6 +65,7 @@ class Case:
     source: str = "<dict>"
     wing: object = None  # a wingtip.WingtipSetup for a case with a [wing] table
     trims: tuple = ()  # (rotor name, TrimTarget) of each [[rotor]] with a trim, in the case's order
+    vortex: tuple = ()  # (rotor name, VortexInduction) of each rotor solved alone in its vortex wake
 
 
 def load_case(case: str | os.PathLike | dict) -> Case:
@@ -108,8 +110,9 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
     rotors: list[Rotor] = []
     names: set[str] = set()
     trims: dict[str, TrimTarget] = {}
+    vortex: dict = {}
     for i, raw in enumerate(rotors_raw):
-        rotor = parse_rotor(raw, i, base_dir, flight=flight, environment=environment, trims=trims)
+        rotor = parse_rotor(raw, i, base_dir, flight=flight, environment=environment, trims=trims, vortex=vortex)
         if rotor.name in names:
             raise CaseError(f"rotor[{i}].name", f"names must be unique (got {show(rotor.name)} twice)")
         names.add(rotor.name)
@@ -130,8 +133,12 @@ def parse_case(data: dict, base_dir: str, source: str = "<dict>") -> Case:
     top.raw("optimize", None)  # read by coaxprop optimize (design/problem.py); solve and sweep ignore it
     top.finish()
     refuse_coupled_trims(trims, coaxial, wing)
+    for r in rotors:
+        if r.name in vortex:
+            refuse_vortex_rotor(r.name, r, coaxial, wing, trims)
     return Case(environment, flight, tuple(rotors), coaxial, source, wing=wing,
-                trims=tuple((r.name, trims[r.name]) for r in rotors if r.name in trims))
+                trims=tuple((r.name, trims[r.name]) for r in rotors if r.name in trims),
+                vortex=tuple((r.name, vortex[r.name]) for r in rotors if r.name in vortex))
 
 
 def parse_trim(t: Table) -> TrimTarget:
@@ -213,8 +220,10 @@ def parse_mount(t: Table) -> Mount:
 
 
 def parse_rotor(raw: Any, index: int, base_dir: str, flight: FlightState | None = None,
-                environment: Environment | None = None, trims: dict | None = None) -> Rotor:
-    """One [[rotor]] table; its `trim` (parse_trim), if any, goes into trims[name]."""
+                environment: Environment | None = None, trims: dict | None = None,
+                vortex: dict | None = None) -> Rotor:
+    """One [[rotor]] table; its `trim` (parse_trim), if any, goes into trims[name], its vortex-wake
+    induction (case/induction.py), if chosen, into vortex[name]."""
     t = Table(raw, f"rotor[{index}]")
     name = t.string("name", f"rotor{index + 1}")
     if not name.strip() or any(c in name for c in ".= ") or not name.isprintable():
@@ -247,6 +256,15 @@ def parse_rotor(raw: Any, index: int, base_dir: str, flight: FlightState | None 
     hub_loss = t.boolean("hub_loss", True)
     momentum = t.string("momentum", "glauert", choices=("glauert", "axial"))
     inflow_gradient = t.string("inflow_gradient", "none", choices=INFLOW_GRADIENTS)
+    induction = parse_induction(t)
+    if induction is not None:
+        if vortex is None:
+            raise CaseError(t.key("induction"), "a rotor in its vortex wake is solved by the case dispatcher "
+                            "(case/solve.py); parse the whole case (got induction = \"vortex_wake\")")
+        if azimuths is not None:
+            raise CaseError(t.key("azimuths"), "a rotor in its vortex wake is solved at wake_phases blade "
+                            f"positions per blade passage; give wake_phases instead (got {azimuths})")
+        vortex[name] = induction
     trim_t = t.table("trim", None)
     if trim_t is not None:
         if trims is None:

@@ -15,6 +15,7 @@ from typing import cast
 import numpy as np
 
 from coaxprop.case.parse import Case
+from coaxprop.core.inflow import freestream_in_rotor_axes
 from coaxprop.core.rotor import Rotor
 from coaxprop.core.solver import BatchSolution, RotorSolution, solve, solve_batch
 from coaxprop.core.trim import TrimResult, trim_rotor
@@ -49,7 +50,9 @@ class CaseSolution:
     WingtipSolution (wing, vortex, propeller with and without it) or None; equal_thrust: the
     wingtip equal-thrust comparison (coupling/wingtip/coupling.py: equal_thrust) or None;
     warnings: where the model is stretched, in the case's rotor order, then the pair's or wing's;
-    trims: {rotor name: TrimResult} of the rotors trimmed by their own `trim` (core/trim.py).
+    trims: {rotor name: TrimResult} of the rotors trimmed by their own `trim` (core/trim.py);
+    vortex: {rotor name: (VortexInduction, the vortex-wake solution of coupling/vortex/rotor.py or
+    skewed.py)} of the rotors solved alone in their prescribed vortex wake (case/induction.py).
     """
 
     rotors: tuple[RotorSolution, ...]
@@ -58,6 +61,7 @@ class CaseSolution:
     equal_thrust: dict | None = None
     warnings: tuple[str, ...] = ()
     trims: dict[str, TrimResult] | None = None
+    vortex: dict | None = None
 
 
 def coaxial_options(case: Case, upper: Rotor) -> CoaxialOptions:
@@ -100,8 +104,14 @@ def solve_parsed(case: Case) -> CaseSolution:
         solved[up.name], solved[low.name] = pair.upper, pair.lower
         coax = pair
     wing = cast("WingtipSetup | None", case.wing)  # Case.wing: the WingtipSetup of a [wing] table, or None
+    in_wake = dict(case.vortex)
+    vortex: dict = {}
     for r in case.rotors:
         if r.name in solved:
+            continue
+        if r.name in in_wake:  # the rotor alone in its prescribed vortex wake (refusals: case/induction.py)
+            vortex[r.name] = (in_wake[r.name], solve_in_vortex_wake(r, in_wake[r.name], case.flight, case.environment))
+            solved[r.name] = vortex[r.name][1].solution
             continue
         if wing is not None and r.name == wing.propeller:
             ws = solve_wingtip(r, wing, case.flight, case.environment)
@@ -118,7 +128,33 @@ def solve_parsed(case: Case) -> CaseSolution:
         warnings += coaxial_warnings(coax)
     if ws is not None:
         warnings += wing_warnings(ws) + said
-    return CaseSolution(solutions, coax, ws, same_thrust, tuple(warnings), trims or None)
+    warnings += [vortex_rotor_warning(name) for name in vortex]
+    return CaseSolution(solutions, coax, ws, same_thrust, tuple(warnings), trims or None, vortex or None)
+
+
+def solve_in_vortex_wake(rotor: Rotor, induction, state, environment):
+    """The rotor alone in its prescribed vortex wake (docs/vortex-wake.md): the steady wake in hover
+    and axial flight (coupling/vortex/rotor.py), the skewed wake at the induction's blade positions
+    per passage where the flow has an in-plane part (coupling/vortex/skewed.py). Imported here: the
+    Biot-Savart kernel loads Numba."""
+    from coaxprop.coupling.vortex.rotor import solve_vortex_rotor
+    from coaxprop.coupling.vortex.skewed import solve_skewed_vortex_rotor
+    from coaxprop.coupling.vortex.wake import WakeNumerics
+
+    numerics = WakeNumerics(turns=induction.wake_turns, per_turn=induction.wake_segments_per_turn,
+                            core_radius_c=induction.core_radius_c)
+    v = freestream_in_rotor_axes(state, rotor.mount)
+    if math.hypot(v[0], v[1]) > 1e-9 * rotor.omega * rotor.radius:
+        return solve_skewed_vortex_rotor(rotor, state, environment, numerics, panels=induction.vortex_panels,
+                                         phases=induction.wake_phases)
+    return solve_vortex_rotor(rotor, state, environment, numerics, panels=induction.vortex_panels)
+
+
+def vortex_rotor_warning(name: str) -> str:
+    """What a rotor solved in its vortex wake is still short of (docs/vortex-wake.md)."""
+    return (f"rotor {name}: the vortex wake is new: on Harrington rotor 1 in hover its induced power factor is "
+            f"below the 1.1-1.2 of real rotors, so its induced power is optimistic (docs/vortex-wake.md); "
+            f"compare with induction = \"momentum\"")
 
 
 WING_CL_WARNING = 1.4  # section cl beyond which the (linear, attached-flow) lifting line is doubtful
@@ -193,9 +229,9 @@ def solve_parsed_batch(case: Case, *, rpm: dict | None = None, collective: dict 
     CaseBatch: per point, the refusal solve_parsed makes there (supersonic arriving tip, a rotor
     not converged, supersonic sections, in that order and rotor by rotor) or its warnings.
     """
-    if case.coaxial is not None or case.wing is not None or case.trims:
-        raise ValueError("solve_parsed_batch: a case with a coaxial pair, a wing or a trimmed rotor is solved "
-                         "point by point")
+    if case.coaxial is not None or case.wing is not None or case.trims or case.vortex:
+        raise ValueError("solve_parsed_batch: a case with a coaxial pair, a wing, a trimmed rotor or a rotor in "
+                         "its vortex wake is solved point by point")
     rpm, collective = rpm or {}, collective or {}
     env, state = case.environment, case.flight
     batches = []

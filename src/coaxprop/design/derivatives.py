@@ -74,6 +74,10 @@ def derivatives(case: str | os.PathLike[str] | dict[str, Any], of, wrt) -> dict[
     of, wrt = _names(of, "of"), _names(wrt, "wrt")
     data, base_dir, source = read_case_data(case)
     parsed = parse_case(data, base_dir=base_dir, source=source)
+    if parsed.vortex:
+        name = parsed.vortex[0][0]
+        raise CaseError(f"rotor.{name}.induction", "derivatives of a rotor in its vortex wake are not available; "
+                        "they are of blade element momentum theory (got induction = \"vortex_wake\")")
     if parsed.coaxial is not None and parsed.coaxial.options.interference != "momentum":
         raise CaseError("coaxial.interference", "derivatives of the vortex-wake coupling are not available; "
                         f"they are of the momentum coupling (got {parsed.coaxial.options.interference!r})")

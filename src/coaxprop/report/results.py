@@ -231,3 +231,18 @@ def vortex_wake_result(c) -> dict:
                             "upper_gamma_m2_s": g["upper"].tolist(),
                             "lower_r_R": (g["lower_r_m"] / c.lower.rotor.radius).tolist(),
                             "lower_gamma_m2_s": g["lower"].tolist()}}
+
+
+def vortex_rotor_result(induction, v) -> dict:
+    """The `vortex_wake` block of a rotor solved alone in its prescribed vortex wake
+    (docs/interface.md): the numerics, the passes, the wake's skew angle in oblique flow (0 in axial
+    flow) and the bound circulation at the lifting line's control points, one row per solved blade
+    position in oblique flow."""
+    rotor = v.blade.rotor
+    gamma = np.atleast_2d(v.gamma)
+    skewed = hasattr(v, "skew_angle")
+    return {"turns": induction.wake_turns, "segments_per_turn": induction.wake_segments_per_turn,
+            "core_radius_c": induction.core_radius_c, "panels": induction.vortex_panels,
+            "phases": induction.wake_phases if skewed else None, "iterations": v.iterations,
+            "skew_deg": math.degrees(v.skew_angle) if skewed else 0.0,
+            "r_R": (v.blade.r / rotor.radius).tolist(), "gamma_m2_s": gamma.tolist()}

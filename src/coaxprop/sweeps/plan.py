@@ -148,9 +148,10 @@ def make_plan(case, vary) -> Plan:
     # one azimuth position set by hand is refused by solve where the inflow varies around the disk;
     # such points are solved one by one so that they are refused the same way, never batched
     one_azimuth = any(r.azimuths == 1 for r in base.rotors)
-    # a trimmed rotor is solved by its trim (case/solve.py), point by point, never batched with it ignored
+    # a trimmed rotor is solved by its trim (case/solve.py), point by point, never batched with it ignored;
+    # a rotor in its vortex wake by the wake's own solver
     batched = (base.coaxial is None and base.wing is None and not one_azimuth and not base.trims
-               and all(batchable(a.path, data) for a in axes))
+               and not base.vortex and all(batchable(a.path, data) for a in axes))
     names = tuple(r.name for r in base.rotors)
     if batched:
         per_point = max(_elements_per_point(r, base, axes) for r in base.rotors)
