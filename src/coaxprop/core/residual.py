@@ -65,7 +65,7 @@ from coaxprop.core.element import (  # noqa: F401 - the constants, re-exported
 )
 
 
-@dataclass(frozen=True)
+@dataclass
 class Sections:
     """One BEMT problem on an array of elements; every array broadcasts to the elements' shape
     (..., n_azimuth, n_radius).

@@ -21,7 +21,7 @@ from coaxprop.core.roots import chandrupatla, narrowed_brackets
 from coaxprop.errors import ConvergenceError
 
 
-@dataclass(frozen=True)
+@dataclass
 class SectionSolution:
     """The converged state of every element (arrays of the elements' shape).
 

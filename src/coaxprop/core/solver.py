@@ -127,7 +127,7 @@ def discretise(rotor: Rotor, fields: Sequence[InflowField] = ()) -> tuple[Blade,
     return blade, r_eval
 
 
-@dataclass(frozen=True)
+@dataclass
 class OperatingPoints:
     """Operating points of one rotor (arrays of shape (n,)): rpm [1/min], collective [rad],
     velocity [m/s], inflow_angle [rad], omega [rad/s]; freestream (n, 3): the uniform air velocity
@@ -211,7 +211,7 @@ def choose_azimuth_count(rotor: Rotor, state: FlightState, fields: Sequence[Infl
     return int(azimuth_counts(rotor, axisymmetric_points(rotor, state, blade, r_ev, points, fields))[0])
 
 
-@dataclass(frozen=True)
+@dataclass
 class ElementProblem:
     """The blade elements of some operating points of one rotor, at one azimuth count.
 

@@ -78,7 +78,7 @@ def vortex_ring_warning(name: str, thrust: float, freestream, radius: float, den
     return None
 
 
-@dataclass(frozen=True)
+@dataclass
 class PointState:
     """What the validity warnings of one rotor at one operating point look at: thrust [N], the
     uniform freestream in rotor axes [m/s], the share of elements in the turbulent-wake band, the
