@@ -3,6 +3,7 @@ the closing cylinder's radial velocity against Biot-Savart, the converged wake a
 field, the far wake at the momentum descent, and the [coaxial] wake key refused when wrong."""
 from __future__ import annotations
 
+import copy
 import math
 import tomllib
 
@@ -143,3 +144,38 @@ def test_wake_key_parsed_and_refused():
     with pytest.raises(CaseError) as e:
         pair('wake = "free"')
     assert e.value.key == "coaxial.wake" and "momentum" in str(e.value)
+
+
+ROTOR = {"rotor": [{"name": "h1", "blades": 2, "radius_m": 3.81, "hub_radius_m": 0.507, "rpm": 382.0,
+                    "collective_deg": 8.0, "induction": "vortex_wake", "wake": "free", "vortex_panels": 16,
+                    "wake_turns": 3.0, "wake_segments_per_turn": 24,
+                    "sections": {"r_R": [0.133, 1.0], "chord_R": [0.0767, 0.03], "twist_deg": [0.0, 0.0]},
+                    "airfoil": {"cl_alpha_per_rad": 5.73, "alpha0_deg": 0.0, "cl_max": 1.4, "cl_min": -1.4,
+                                "cd0": 0.011, "cd1_per_rad": 0.0, "cd2_per_rad2": 1.0}}]}
+
+
+def test_rotor_wake_key_solves_the_free_wake_and_refuses_what_it_does_not_model(free_rotor):
+    """[[rotor]] wake = "free" with induction = "vortex_wake": the free wake of the same rotor and numerics
+    (thrust within the geometry tolerance of solve_free_rotor's on the built-in case file), its JSON block
+    says so; a bad value, the key under momentum theory and oblique flight are refused naming rotor.h1.wake."""
+    import coaxprop
+
+    out = coaxprop.solve_case(copy.deepcopy(ROTOR))["rotors"]["h1"]
+    assert out["vortex_wake"]["wake"] == "free"
+    assert out["thrust_N"] == pytest.approx(free_rotor[1].solution.thrust, rel=1e-5)
+    bad = copy.deepcopy(ROTOR)
+    bad["rotor"][0]["wake"] = "fre"
+    with pytest.raises(CaseError) as e:
+        coaxprop.solve_case(bad)
+    assert e.value.key == "rotor.h1.wake" and "fre" in str(e.value)
+    momentum = copy.deepcopy(ROTOR)
+    for k in ("induction", "vortex_panels", "wake_turns", "wake_segments_per_turn"):
+        momentum["rotor"][0].pop(k)
+    with pytest.raises(CaseError) as e:
+        coaxprop.solve_case(momentum)
+    assert e.value.key == "rotor.h1.wake"
+    oblique = copy.deepcopy(ROTOR)
+    oblique["flight"] = {"velocity_m_s": 10.0, "inflow_angle_deg": 90.0}
+    with pytest.raises(CaseError) as e:
+        coaxprop.solve_case(oblique)
+    assert e.value.key == "rotor.h1.wake" and "hover and axial climb" in str(e.value)
