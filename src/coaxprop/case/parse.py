@@ -15,7 +15,7 @@ from coaxprop.case.formats.geometry_files import (
     read_rotor_file,
     resolve_geometry_path,
 )
-from coaxprop.case.induction import parse_induction, refuse_vortex_rotor
+from coaxprop.case.induction import parse_induction, refuse_vortex_rotor, wake_numerics
 from coaxprop.case.tables import Table, show
 from coaxprop.case.wing import parse_wing
 from coaxprop.core.blade import Blade, with_sections
@@ -474,12 +474,7 @@ def vortex_wake_options(t: Table) -> dict:
         return {"interference": interference}
     index = t.number("index_angle_deg", None, ge=-360.0, le=360.0)
     return {"interference": interference, "index_angle": None if index is None else math.radians(index),
-            "wake_turns": t.number("wake_turns", 4.0, ge=0.5, le=50.0),
-            "wake_segments_per_turn": t.integer("wake_segments_per_turn", 36, ge=8, le=360),
-            "core_radius_c": t.number("core_radius_c", 0.1, gt=0.0, le=1.0),
-            "wake_phases": t.integer("wake_phases", 8, ge=1, le=64),
-            "vortex_panels": t.integer("vortex_panels", 30, ge=4, le=200),
-            "wake": t.string("wake", "prescribed", choices=WAKES)}
+            **wake_numerics(t, phases=8), "wake": t.string("wake", "prescribed", choices=WAKES)}
 
 
 def parse_coaxial(t: Table, names: set) -> CoaxialCase:
