@@ -137,3 +137,16 @@ def test_a_sweep_of_a_rotor_in_its_wake_is_solve_case_point_by_point(tmp_path):
         case["rotor"][0]["collective_deg"] = coll
         expected = coaxprop.solve_case(case)["rotors"]["h1"]["thrust_N"]
         assert float(row.split(",")[col]) == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_blade_at_zero_lift_sheds_no_wake_and_takes_the_profile_power():
+    """Untwisted, symmetric sections at zero collective in hover: no circulation, so no wake and no
+    induction; the power is the profile power in closed form, P = B (rho / 2) Omega^3 cd0 Int c r^3 dr
+    (chord linear from 0.0767 R at 0.133 R to 0.03 R at R)."""
+    r = coaxprop.solve_case(harrington(induction="vortex_wake", collective_deg=0.0))["rotors"]["h1"]
+    R, omega = 3.81, 382.0 * math.pi / 30.0
+    x = np.linspace(0.133 * R, R, 20001)
+    c = np.interp(x, [0.133 * R, R], [0.0767 * R, 0.03 * R])
+    power = 2 * 0.5 * 1.225 * omega**3 * 0.011 * np.trapezoid(c * x**3, x)
+    assert r["thrust_N"] == 0.0
+    assert r["power_W"] == pytest.approx(power, rel=1e-3)

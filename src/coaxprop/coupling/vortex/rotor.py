@@ -179,7 +179,8 @@ def solve_vortex_rotor(rotor: Rotor, state: FlightState = FlightState(), environ
         # the wake's parameters (CT and the circulation that shapes its far wake) against the pass's
         size = np.r_[abs(CT), np.full(solved.size, float(np.max(np.abs(solved))) or 1.0)]
         p, p_new = np.r_[CT_wake, gamma], np.r_[CT, solved]
-        if np.any(gamma) and np.all(np.abs(p_new - p) <= tolerance * size):
+        # (a blade without circulation in a wake without any is the exact state of zero lift: converged)
+        if (np.any(gamma) or not np.any(solved)) and np.all(np.abs(p_new - p) <= tolerance * size):
             sol = rotor_solution(rotor, environment, blade, el, base[0], thrust, torque, np.array([0.0, 0.0, climb]))
             return VortexRotorSolution(solution=sol, blade=blade, wake=wake, gamma=solved, iterations=it)
         if not np.any(gamma):  # the first wake had no circulation to shape it: the iteration starts here
