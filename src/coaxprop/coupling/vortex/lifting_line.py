@@ -41,6 +41,10 @@ STEP_LIMIT = 0.05  # the largest change of a circulation in one Newton step, ove
 BACKTRACKS = 8  # step halvings before a Newton step is taken whatever the residual
 CONTINUATION = (0.5, 0.7, 0.85, 0.95, 1.0)  # pitch (then induction) fractions of the fallback starts
 SPURIOUS_SPEED = 2.0
+PSEUDO_TAU0 = 1.0  # the first pseudo-time step (the relaxation's own time scale is 1)
+PSEUDO_TAU_MIN = 1e-3  # below it a step is taken whatever the residual (the relaxation may pass a maximum)
+PSEUDO_ITERATIONS = 200
+PSEUDO_RISE = 4.0  # a step that raises the residual more than this is cut (the relaxation may pass a maximum)
 
 
 @dataclass(frozen=True)
@@ -125,23 +129,24 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     uz0 = np.concatenate([np.asarray(b[0], float) for b in base])
     ut0 = np.concatenate([np.asarray(b[1], float) for b in base])
     fastest = max(float(np.max(np.hypot(uz0, ut0))), 1e-300)
-    gamma = None if gamma0 is None else _newton(blades, env, cuts, (uz0, ut0), (Gz, Gt), gamma0, fastest)
+    arriving, influence_zt = (uz0, ut0), (Gz, Gt)
+    gamma = None if gamma0 is None else _newton(blades, env, cuts, arriving, influence_zt, gamma0, fastest)
+    if gamma is None and gamma0 is not None:
+        # the start is near but the Newton step cycles (a section at its stall kink): relax in pseudo-time
+        gamma = _newton(blades, env, cuts, arriving, influence_zt, gamma0, fastest, pseudo_time=True)
     if gamma is None:
         # without a start, or from a start on the stalled side of cl_max (a polar falling beyond it makes
-        # the lifting line's solution non-unique): continue from the attached flow of smaller pitches
-        gamma = np.zeros(n)
-        for t in CONTINUATION:
-            pitched = [dataclasses.replace(bl, pitch=t * bl.pitch) for bl in blades]
-            gamma = _newton(pitched, env, cuts, (uz0, ut0), (Gz, Gt), gamma, fastest)
-            if gamma is None:
-                break
+        # the lifting line's solution non-unique): continue from the attached flow of smaller angles of
+        # attack, the pitch turned towards the arriving flow's angle phi_0 (zero in hover: t times the pitch)
+        phi0 = np.arctan2(uz0, ut0)
+        gamma = _continued(env, cuts, arriving, influence_zt, fastest,
+                           [([dataclasses.replace(bl, pitch=phi0[cuts[i]:cuts[i + 1]] + t * (bl.pitch
+                                                  - phi0[cuts[i]:cuts[i + 1]])) for i, bl in enumerate(blades)],
+                             influence_zt) for t in CONTINUATION])
     if gamma is None:
         # or from the blade elements without any induction (a unique state) to the full wake's
-        gamma = np.zeros(n)
-        for t in CONTINUATION:
-            gamma = _newton(blades, env, cuts, (uz0, ut0), (t * Gz, t * Gt), gamma, fastest)
-            if gamma is None:
-                break
+        gamma = _continued(env, cuts, arriving, influence_zt, fastest,
+                           [(blades, (t * Gz, t * Gt)) for t in CONTINUATION])
     if gamma is None:
         raise ConvergenceError(f"vortex wake: the blade circulation did not converge in {NEWTON_ITERATIONS} "
                                "Newton steps, from the last pass's circulation nor by continuation in pitch")
@@ -156,7 +161,23 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     return gamma, out
 
 
-def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = math.inf):
+def _continued(env, cuts, arriving, influence, fastest, path):
+    """The circulation followed along `path`, a list of (blades, influence) ending at the problem's own
+    (the wake's influence enters only through each step's own): each step from the last one's root by
+    Newton's method, else by the pseudo-time relaxation; None where a step fails."""
+    gamma = np.zeros(cuts[-1])
+    for blades, (Gz, Gt) in path:
+        step = _newton(blades, env, cuts, arriving, (Gz, Gt), gamma, fastest)
+        if step is None:
+            step = _newton(blades, env, cuts, arriving, (Gz, Gt), gamma, fastest, pseudo_time=True)
+        if step is None:
+            return None
+        gamma = step
+    return gamma
+
+
+def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = math.inf,
+            pseudo_time: bool = False):
     """Newton's method on Gamma - Gamma'(G Gamma) = 0 from gamma0 (None: zero); None if it does not converge,
     or converges to the spurious state where a circulation induces at its own control point (next to its
     trailer) a flow over SPURIOUS_SPEED times the largest arriving speed `fastest` that sustains it (post-stall
@@ -179,13 +200,17 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
 
     gamma = np.zeros(n) if gamma0 is None else np.array(gamma0, dtype=float)
     res, g1, uz, ut = residual(gamma)
-    for _ in range(NEWTON_ITERATIONS):
+    tau = PSEUDO_TAU0
+    for _ in range(PSEUDO_ITERATIONS if pseudo_time else NEWTON_ITERATIONS):
         if np.all(np.abs(res) <= NEWTON_TOLERANCE * scale):
             break
         h = 1e-7 * speed
         dz = (gamma_of(uz + h, ut) - g1) / h
         dt = (gamma_of(uz, ut + h) - g1) / h
         jac = np.eye(n) - dz[:, None] * Gz - dt[:, None] * Gt
+        if pseudo_time:
+            gamma, tau, (res, g1, uz, ut) = _pseudo_time_step(jac, residual, gamma, res, scale, tau)
+            continue
         try:
             step = -np.linalg.solve(jac, res)
         except np.linalg.LinAlgError:
@@ -208,6 +233,27 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
         return None
     return gamma
 
+
+def _pseudo_time_step(jac, residual, gamma, res, scale, tau):
+    """One step of the pseudo-transient relaxation dGamma / dtau = -(Gamma - Gamma'(G Gamma)) (Kelley & Keyes
+    1998): the linearly implicit Euler step (I / tau + J) dGamma = -R, the pseudo-time step tau growing as the
+    residual falls (switched evolution relaxation, tau_k+1 = tau_k |R_k| / |R_k+1|, so the step becomes
+    Newton's near the root) and cut to a quarter where a step raises the residual. Unlike Newton's step it
+    follows the relaxation of the circulation towards what the elements give, which settles on a stable
+    state where sections at their stall kink make the Newton step cycle. Returns gamma, tau, residual(gamma)."""
+    n = gamma.size
+    norm = float(np.linalg.norm(res / scale))
+    try:
+        step = -np.linalg.solve(jac + np.eye(n) / tau, res)
+    except np.linalg.LinAlgError:
+        return gamma, 0.25 * tau, residual(gamma)
+    big = np.max(np.abs(step) / scale)
+    step = step * min(1.0, STEP_LIMIT / big) if big > 0.0 else step
+    trial = residual(gamma + step)
+    new = float(np.linalg.norm(trial[0] / scale))
+    if new < PSEUDO_RISE * norm or tau <= PSEUDO_TAU_MIN:
+        return gamma + step, float(np.clip(tau * norm / max(new, 1e-300), PSEUDO_TAU_MIN, 1e12)), trial
+    return gamma, max(0.25 * tau, PSEUDO_TAU_MIN), residual(gamma)
 
 
 def totals(blade: LiftingBlade, el: Elements) -> tuple[float, float]:
