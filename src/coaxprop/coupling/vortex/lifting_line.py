@@ -1,12 +1,18 @@
 """A rotor blade as a lifting line in its vortex wake: panels, element loads, and the circulation
 that is consistent with the wakes it sheds (no momentum theory).
 
-The blade from its first station to the tip is cut into n panels with cosine-spaced edges
-rb_k = r_1 + (R - r_1)(1 - cos(pi k / n)) / 2 (fine at root and tip) and a control point in the
-middle of each in the angle, r_1 + (R - r_1)(1 - cos(pi (k + 1/2) / n)) / 2 (the semicircle rule of
-vortex-lattice methods, e.g. Katz & Plotkin: with the control point at the panel's radial middle the
-tip panel's circulation stays near a third of the peak however fine the panels; in the angle it
-falls as the panel does). At a control point the air arrives with
+The blade from its first station to the tip is cut into n panels with half-cosine (sine) spaced
+edges rb_k = r_1 + (R - r_1) sin(pi k / (2 n)) (fine at the tip, where the tip vortex rolls up, and
+even at the root) and a control point in the middle of each in the angle, r_1 + (R - r_1)
+sin(pi (k + 1/2) / (2 n)) (the semicircle rule of vortex-lattice methods, e.g. Katz & Plotkin: with
+the control point at the panel's radial middle the tip panel's circulation stays near a third of the
+peak however fine the panels; in the angle it falls as the panel does). The full cosine spacing,
+fine at the root too, put the first control point a quarter of a 0.003-span panel (under a
+hundredth of the root chord) from the root trailer, whose self-induction there (about 1 / (4 pi h))
+made a stalled root section's equation non-unique: past stall (dcl / dalpha < 0) the downwash of a
+larger circulation lowers the angle of attack and so raises the lift, a feedback of gain over 1 at
+that self-induction, and the Newton step cycled or found a spurious root (docs/vortex-wake.md,
+"Robustness in oblique flow"). At a control point the air arrives with
 
     U_z = U_z,free + v_z,     U_t = Omega r + U_theta,free + v_theta       (docs/method.md section 1)
 
@@ -20,7 +26,10 @@ momentum balance), so
 Since v = G Gamma with G fixed by the wake geometry, the circulation is the root of
 Gamma - Gamma'(G Gamma) = 0, solved by Newton's method with each element's own derivatives of
 Gamma' with respect to U_z and U_t (forward differences) chained through G; a step that does not
-lower the largest residual is halved (up to BACKTRACKS times).
+lower the largest residual is halved (up to BACKTRACKS times). Where that fails (sections at a stall
+kink make the step cycle), the same Jacobian drives a pseudo-transient relaxation (_pseudo_time_step),
+and where that fails too, continuation from the attached flow of smaller angles of attack, then from
+the elements without induction (solve_circulation).
 """
 from __future__ import annotations
 
@@ -61,12 +70,12 @@ class LiftingBlade:
 
 
 def layout(rotor: Rotor, panels: int) -> LiftingBlade:
-    """The lifting line of a rotor with `panels` cosine-spaced panels from its first section to the tip."""
+    """The lifting line of a rotor with `panels` half-cosine-spaced panels from its first section to the tip."""
     b = rotor.blade
     r1, R = float(b.r[0]), float(b.r[-1])
     k = np.arange(panels + 1)
-    rb = r1 + (R - r1) * (1.0 - np.cos(np.pi * k / panels)) / 2.0
-    r = r1 + (R - r1) * (1.0 - np.cos(np.pi * (k[:-1] + 0.5) / panels)) / 2.0
+    rb = r1 + (R - r1) * np.sin(0.5 * np.pi * k / panels)
+    r = r1 + (R - r1) * np.sin(0.5 * np.pi * (k[:-1] + 0.5) / panels)
     chord, twist = b.interpolate(r)
     return LiftingBlade(rotor=rotor, rb=rb, r=r, dr=np.diff(rb), chord=chord, pitch=twist + rotor.collective)
 
@@ -112,8 +121,8 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     base : list of (uz, ut) [m/s] per blade: the arriving flow without any wake (Omega r included)
     influence : dict (i, j) -> array (3, n_i, n_j): the axial, azimuthal and radial velocity [m/s] at
         blade i's control points per unit Gamma of blade j's panels (wake.py, projected)
-    gamma0 : initial circulations (concatenated), or None: continuation in pitch from zero circulation
-        at half the pitch (CONTINUATION), which keeps to the attached branch
+    gamma0 : initial circulations (concatenated), or None: continuation from zero circulation at half
+        the angle of attack of the arriving flow (CONTINUATION), which keeps to the attached branch
 
     Returns
     -------
@@ -149,7 +158,8 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
                            [(blades, (t * Gz, t * Gt)) for t in CONTINUATION])
     if gamma is None:
         raise ConvergenceError(f"vortex wake: the blade circulation did not converge in {NEWTON_ITERATIONS} "
-                               "Newton steps, from the last pass's circulation nor by continuation in pitch")
+                               f"Newton steps nor {PSEUDO_ITERATIONS} pseudo-time steps, from the last pass's "
+                               "circulation nor by continuation in the angle of attack or the induction")
     uz, ut = uz0 + Gz @ gamma, ut0 + Gt @ gamma
     out = []
     for i, bl in enumerate(blades):
@@ -209,7 +219,8 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
         dt = (gamma_of(uz, ut + h) - g1) / h
         jac = np.eye(n) - dz[:, None] * Gz - dt[:, None] * Gt
         if pseudo_time:
-            gamma, tau, (res, g1, uz, ut) = _pseudo_time_step(jac, residual, gamma, res, scale, tau)
+            gamma, tau, (res, g1, uz, ut) = _pseudo_time_step(jac, residual, gamma, (res, g1, uz, ut), scale,
+                                                              tau)
             continue
         try:
             step = -np.linalg.solve(jac, res)
@@ -234,26 +245,28 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
     return gamma
 
 
-def _pseudo_time_step(jac, residual, gamma, res, scale, tau):
+def _pseudo_time_step(jac, residual, gamma, current, scale, tau):
     """One step of the pseudo-transient relaxation dGamma / dtau = -(Gamma - Gamma'(G Gamma)) (Kelley & Keyes
     1998): the linearly implicit Euler step (I / tau + J) dGamma = -R, the pseudo-time step tau growing as the
-    residual falls (switched evolution relaxation, tau_k+1 = tau_k |R_k| / |R_k+1|, so the step becomes
-    Newton's near the root) and cut to a quarter where a step raises the residual. Unlike Newton's step it
+    residual falls (switched evolution relaxation, Mulder & van Leer 1985: tau_k+1 = tau_k |R_k| / |R_k+1|, so
+    the step becomes Newton's near the root); a step that raises the residual over PSEUDO_RISE times is
+    refused and tau cut to a quarter, down to PSEUDO_TAU_MIN, where every step is taken. Unlike Newton's step it
     follows the relaxation of the circulation towards what the elements give, which settles on a stable
-    state where sections at their stall kink make the Newton step cycle. Returns gamma, tau, residual(gamma)."""
-    n = gamma.size
+    state where sections at their stall kink make the Newton step cycle. current: residual(gamma); returns
+    gamma, tau and residual(gamma) after the step."""
+    n, res = gamma.size, current[0]
     norm = float(np.linalg.norm(res / scale))
     try:
         step = -np.linalg.solve(jac + np.eye(n) / tau, res)
     except np.linalg.LinAlgError:
-        return gamma, 0.25 * tau, residual(gamma)
+        return gamma, 0.25 * tau, current
     big = np.max(np.abs(step) / scale)
     step = step * min(1.0, STEP_LIMIT / big) if big > 0.0 else step
     trial = residual(gamma + step)
     new = float(np.linalg.norm(trial[0] / scale))
     if new < PSEUDO_RISE * norm or tau <= PSEUDO_TAU_MIN:
         return gamma + step, float(np.clip(tau * norm / max(new, 1e-300), PSEUDO_TAU_MIN, 1e12)), trial
-    return gamma, max(0.25 * tau, PSEUDO_TAU_MIN), residual(gamma)
+    return gamma, max(0.25 * tau, PSEUDO_TAU_MIN), current
 
 
 def totals(blade: LiftingBlade, el: Elements) -> tuple[float, float]:
