@@ -52,7 +52,8 @@ CONTINUATION = (0.5, 0.7, 0.85, 0.95, 1.0)  # pitch (then induction) fractions o
 SPURIOUS_SPEED = 2.0
 PSEUDO_TAU0 = 1.0  # the first pseudo-time step (the relaxation's own time scale is 1)
 PSEUDO_TAU_MIN = 1e-3  # below it a step is taken whatever the residual (the relaxation may pass a maximum)
-PSEUDO_ITERATIONS = 200
+PSEUDO_ITERATIONS = 300
+PSEUDO_STALL = 300  # pseudo-time steps without halving the residual before the relaxation is given up
 PSEUDO_RISE = 4.0  # a step that raises the residual more than this is cut (the relaxation may pass a maximum)
 
 
@@ -148,14 +149,13 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
         # the lifting line's solution non-unique): continue from the attached flow of smaller angles of
         # attack, the pitch turned towards the arriving flow's angle phi_0 (zero in hover: t times the pitch)
         phi0 = np.arctan2(uz0, ut0)
-        gamma = _continued(env, cuts, arriving, influence_zt, fastest,
+        gamma = _continued(env, cuts, fastest,
                            [([dataclasses.replace(bl, pitch=phi0[cuts[i]:cuts[i + 1]] + t * (bl.pitch
                                                   - phi0[cuts[i]:cuts[i + 1]])) for i, bl in enumerate(blades)],
-                             influence_zt) for t in CONTINUATION])
+                             arriving, influence_zt) for t in CONTINUATION])
     if gamma is None:
         # or from the blade elements without any induction (a unique state) to the full wake's
-        gamma = _continued(env, cuts, arriving, influence_zt, fastest,
-                           [(blades, (t * Gz, t * Gt)) for t in CONTINUATION])
+        gamma = _continued(env, cuts, fastest, [(blades, arriving, (t * Gz, t * Gt)) for t in CONTINUATION])
     if gamma is None:
         raise ConvergenceError(f"vortex wake: the blade circulation did not converge in {NEWTON_ITERATIONS} "
                                f"Newton steps nor {PSEUDO_ITERATIONS} pseudo-time steps, from the last pass's "
@@ -171,12 +171,12 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     return gamma, out
 
 
-def _continued(env, cuts, arriving, influence, fastest, path):
-    """The circulation followed along `path`, a list of (blades, influence) ending at the problem's own
-    (the wake's influence enters only through each step's own): each step from the last one's root by
-    Newton's method, else by the pseudo-time relaxation; None where a step fails."""
-    gamma = np.zeros(cuts[-1])
-    for blades, (Gz, Gt) in path:
+def _continued(env, cuts, fastest, path, gamma=None):
+    """The circulation followed along `path`, a list of (blades, arriving flow, influence) ending at the
+    problem's own, from gamma (None: zero): each step from the last one's root by Newton's method, else
+    by the pseudo-time relaxation; None where a step fails."""
+    gamma = np.zeros(cuts[-1]) if gamma is None else gamma
+    for blades, arriving, (Gz, Gt) in path:
         step = _newton(blades, env, cuts, arriving, (Gz, Gt), gamma, fastest)
         if step is None:
             step = _newton(blades, env, cuts, arriving, (Gz, Gt), gamma, fastest, pseudo_time=True)
@@ -210,7 +210,7 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
 
     gamma = np.zeros(n) if gamma0 is None else np.array(gamma0, dtype=float)
     res, g1, uz, ut = residual(gamma)
-    tau = PSEUDO_TAU0
+    tau, best, since = PSEUDO_TAU0, math.inf, 0
     for _ in range(PSEUDO_ITERATIONS if pseudo_time else NEWTON_ITERATIONS):
         if np.all(np.abs(res) <= NEWTON_TOLERANCE * scale):
             break
@@ -221,6 +221,10 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
         if pseudo_time:
             gamma, tau, (res, g1, uz, ut) = _pseudo_time_step(jac, residual, gamma, (res, g1, uz, ut), scale,
                                                               tau)
+            norm = float(np.linalg.norm(res / scale))
+            best, since = (norm, 0) if norm < 0.5 * best else (best, since + 1)
+            if since > PSEUDO_STALL:  # a cycle (no stable state near): leave it to the continuation
+                return None
             continue
         try:
             step = -np.linalg.solve(jac, res)

@@ -42,6 +42,7 @@ from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 from coaxprop.errors import CaseError, ConvergenceError
 
 GEOMETRY_ITERATIONS = 60
+INCIDENCE_HALVINGS = 3  # continuation in the in-plane flow: at most 2^3 steps from the axial solution
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,7 @@ class SkewedVortexRotorSolution:
     gamma: np.ndarray
     skew_angle: float
     iterations: int
+    start: tuple = ()  # (CT, mean circulation, circulations): the converged state, a start for a nearby flow
 
 
 def oblique_freestream(rotor: Rotor, state: FlightState, key: str) -> np.ndarray:
@@ -167,14 +169,45 @@ def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Env
     R, omega, B = rotor.radius, rotor.omega, rotor.blade.blades
     M, n = B * phases, blade.r.size
     psi = 2.0 * math.pi * np.arange(M) / M
-    uz, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi)
-    base = [(uz[m], omega * blade.r + uth[m]) for m in range(M)]
-    lam_c, mu = v[2] / (omega * R), math.hypot(v[0], v[1]) / (omega * R)
+    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi)
     q = environment.density * math.pi * R**2 * (omega * R) ** 2
     # the start: the rotor in the axial part of the flow alone (its own wake, steady), for every azimuth
     axial = solve_vortex_rotor(rotor, FlightState(velocity=float(v[2])), environment, numerics, panels, tolerance)
-    g_mean = axial.gamma
-    CT_wake, accel, solved = axial.solution.thrust / q, None, np.tile(g_mean, M)
+    start = (axial.solution.thrust / q, axial.gamma, np.tile(axial.gamma, M))
+
+    def at(t: float, start):
+        """The rotor with t times the in-plane flow (the element speeds are linear in it), from `start`."""
+        v_t = np.array([t * v[0], t * v[1], v[2]])
+        base = [(v[2] + t * (uz[m] - v[2]), omega * blade.r + t * uth[m]) for m in range(M)]
+        return _periodic(rotor, environment, blade, numerics, phases, tolerance, v_t, base, psi, start)
+
+    return _followed(at, 0.0, start, 1.0, INCIDENCE_HALVINGS)
+
+
+def _followed(at, t0: float, start, t: float, depth: int):
+    """at(t, start) from the state `start` of t0; where it fails, by way of the midway flow first (continuation
+    in the in-plane flow, i.e. the incidence, `depth` halvings deep): the first pass of a wake skewed at once
+    from the axial solution leaves sections in deep stall that the lifting line cannot reach (lifting_line.py)."""
+    try:
+        return at(t, start)
+    except ConvergenceError:
+        if depth == 0:
+            raise
+    tm = 0.5 * (t0 + t)
+    mid = _followed(at, t0, start, tm, depth - 1)
+    return _followed(at, tm, mid.start, t, depth - 1)
+
+
+def _periodic(rotor, environment, blade, numerics, phases, tolerance, v, base, psi, start):
+    """The passes of the skewed wake geometry and the circulation in it (module doc) for the rotor-axes
+    freestream v [m/s] and the arriving element flows base, from start = (CT of the wake, its mean
+    circulation, the circulations at the M azimuths)."""
+    R, omega = rotor.radius, rotor.omega
+    M, n = psi.size, blade.r.size
+    lam_c, mu = v[2] / (omega * R), math.hypot(v[0], v[1]) / (omega * R)
+    q = environment.density * math.pi * R**2 * (omega * R) ** 2
+    CT_wake, g_mean, solved = start
+    accel = None
     for it in range(1, GEOMETRY_ITERATIONS + 1):
         shape = shape_of(rotor, environment, blade, CT_wake * q, g_mean, lam_c, numerics.far_wake_descent,
                          free_axial=lam_c, inplane=mu)
@@ -191,7 +224,8 @@ def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Env
             sol = _solution(rotor, environment, blade, els, base, psi, v)
             rate = shape.far_rates[-1] if len(shape.far_rates) else lam_c
             return SkewedVortexRotorSolution(solution=sol, blade=blade, wake=wake, gamma=solved.reshape(M, n),
-                                             skew_angle=math.atan2(mu, rate), iterations=it)
+                                             skew_angle=math.atan2(mu, rate), iterations=it,
+                                             start=(CT, g_new, solved))
         accel = accel or Anderson(size)
         x = accel.step(p, p_new)
         CT_wake, g_mean = float(x[0]), x[1:]
