@@ -117,8 +117,9 @@ def main() -> None:
     write("vortex_robust_apc10x5.csv", rows)
     write("vortex_robust_harrington_edgewise.csv", edge)
     good = [r for r in rows if r["status"] == "converged"]
-    print(f"APC 10x5: {len(good)} of {len(rows)} converged; time per point median "
-          f"{sorted(r['seconds'] for r in good)[len(good) // 2]:.2f} s, largest {max(r['seconds'] for r in good):.2f} s")
+    times = sorted(r["seconds"] for r in good)
+    print(f"APC 10x5: {len(good)} of {len(rows)} converged; time per point median {times[len(times) // 2]:.2f} s, "
+          f"largest {times[-1]:.2f} s")
     figure(pyplot(), rows, edge)
 
 

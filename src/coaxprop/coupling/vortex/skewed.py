@@ -167,7 +167,7 @@ def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Env
     v = oblique_freestream(rotor, state, "flight")
     blade = layout(rotor, panels)
     R, omega, B = rotor.radius, rotor.omega, rotor.blade.blades
-    M, n = B * phases, blade.r.size
+    M = B * phases
     psi = 2.0 * math.pi * np.arange(M) / M
     uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi)
     q = environment.density * math.pi * R**2 * (omega * R) ** 2
