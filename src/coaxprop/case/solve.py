@@ -97,8 +97,12 @@ def solve_parsed(case: Case) -> CaseSolution:
         options = coaxial_options(case, up)
         if options.interference == "vortex_wake":  # imported here: its Biot-Savart kernel loads Numba
             from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
+            from coaxprop.coupling.vortex.skewed_pair import solve_skewed_vortex_coaxial
 
-            pair: CoaxialSolution = solve_vortex_coaxial(up, low, options, case.flight, case.environment)
+            v = freestream_in_rotor_axes(case.flight, up.mount)
+            oblique = math.hypot(v[0], v[1]) > 1e-9 * up.omega * up.radius
+            pair: CoaxialSolution = (solve_skewed_vortex_coaxial if oblique else solve_vortex_coaxial)(
+                up, low, options, case.flight, case.environment)
         else:
             pair = solve_coaxial(up, low, options, case.flight, case.environment)
         solved[up.name], solved[low.name] = pair.upper, pair.lower

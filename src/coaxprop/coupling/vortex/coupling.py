@@ -188,10 +188,13 @@ def _solve_at(upper, lower, o, env, climb, infl, gamma):
     return gamma, els, _Loads(bu, els[0]), _Loads(bl, els[1])
 
 
-def _trimmed(trim, upper, lower, o, env, climb, infl, gamma, jac):
+def _trimmed(trim, upper, lower, o, env, climb, infl, gamma, jac, solve_at=None):
     """The circulations and the trim in frozen wakes: Newton on the trim variables with forward-difference
-    sensitivities (the first time; Broyden's updates after), each step limited as the momentum model's trim."""
-    gamma, els, lu, ll = _solve_at(upper, lower, o, env, climb, infl, gamma)
+    sensitivities (the first time; Broyden's updates after), each step limited as the momentum model's trim.
+    solve_at: the frozen-wake solve (this module's _solve_at, climb the axial speed; skewed_pair's in
+    oblique flow, climb its flow)."""
+    _solve_at_ = solve_at or _solve_at
+    gamma, els, lu, ll = _solve_at_(upper, lower, o, env, climb, infl, gamma)
     if not trim.active:
         return upper, lower, gamma, els, jac
     for _ in range(TRIM_ITERATIONS):
@@ -206,7 +209,7 @@ def _trimmed(trim, upper, lower, o, env, climb, infl, gamma, jac):
                 h = np.zeros(x.size)
                 h[k] = 1e-3 * x[k] if trim.by_rpm else math.radians(0.05)
                 up2, lo2 = trim.apply(upper, lower, x + h)
-                _, _, a, b = _solve_at(up2, lo2, o, env, climb, infl, gamma)
+                _, _, a, b = _solve_at_(up2, lo2, o, env, climb, infl, gamma)
                 jac[:, k] = (trim.residuals(a, b) - g) / h[k]
             if o.thrust is not None and o.trim != "torque":
                 jac[1] = [1.0, -1.0]  # both collectives (rpms) move together: their difference is kept
@@ -220,7 +223,7 @@ def _trimmed(trim, upper, lower, o, env, climb, infl, gamma, jac):
             if trim.stuck >= 8:
                 raise trim.limit_error(trim.limited(x, dx), lu, ll)
         upper, lower = trim.apply(upper, lower, x_new)
-        gamma, els, lu, ll = _solve_at(upper, lower, o, env, climb, infl, gamma)
+        gamma, els, lu, ll = _solve_at_(upper, lower, o, env, climb, infl, gamma)
         g_new = trim.residuals(lu, ll)
         step = x_new - x
         if np.dot(step, step) > 0.0:

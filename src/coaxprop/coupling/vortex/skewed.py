@@ -77,6 +77,33 @@ def skewed_influence(wake: RotorWake, blade: LiftingBlade, inplane, phases: int)
 
     inplane: the in-plane freestream (U_x, U_y) in rotor axes [m/s] that carries the wake."""
     B, s, n = wake.shape.blades, wake.s, blade.r.size
+    M = B * phases
+    step = 2.0 * math.pi / M
+    out = np.zeros((3, M * n, M * n))
+    for p in range(phases):
+        psi_k = step * (p + phases * np.arange(B))
+        cp = np.stack([blade.r[None, :] * np.cos(psi_k[:, None]), s * blade.r[None, :] * np.sin(psi_k[:, None]),
+                       np.full((B, n), wake.z0)], -1).reshape(-1, 3)
+        vel = lattice_velocity(wake, inplane, phases, p, cp).reshape(B, n, 3, M * n)
+        m_k = p + phases * np.arange(B)
+        rows = (m_k[:, None] * n + np.arange(n)[None, :]).ravel()
+        out[:, rows] = project(vel, psi_k, s).reshape(3, B * n, -1)
+    return out
+
+
+def project(vel, psi, s: int) -> np.ndarray:
+    """(3, ...): U_z, U_theta, U_r of velocities vel (n_psi, n, 3, cols) [m/s] in rotor axes at blades of
+    rotation sign s at azimuths psi (n_psi,) (docs/method.md section 1, induction.py)."""
+    c, sn = np.cos(psi)[:, None, None], np.sin(psi)[:, None, None]
+    ux, uy, uz = vel[:, :, 0], vel[:, :, 1], vel[:, :, 2]
+    return np.stack([uz, -(-sn * ux + s * c * uy), c * ux + s * sn * uy])
+
+
+def lattice_velocity(wake: RotorWake, inplane, phases: int, p: int, points) -> np.ndarray:
+    """(n_p, 3, M n): the velocity [m/s] at points (n_p, 3) [m] per unit Gamma of each panel j at each
+    azimuth bin m (column m n + j) of the wake's skewed ring lattice with its blades at phase p (module
+    doc): trailers, shed segments and bound vortices, with the far-wake cylinders."""
+    B, s, n = wake.shape.blades, wake.s, wake.rb.size - 1
     M, nt = B * phases, n + 1
     step = 2.0 * math.pi / M
     age = wake.ages()
@@ -85,56 +112,44 @@ def skewed_influence(wake: RotorWake, blade: LiftingBlade, inplane, phases: int)
     drift = np.asarray(inplane, dtype=float)[:2, None] * age[None, :] / wake.omega  # (2, n_age)
     mid = 0.5 * (age[1:] + age[:-1])
     n_tr, n_sh, n_bd = nt * M, n * M, n * M  # groups: trailers (b, m), shed and bound (j, m)
-    out = np.zeros((3, M * n, M * n))
-    for p in range(phases):
-        psi_k = step * (p + phases * np.arange(B))
-        az = psi_k[:, None, None] - age[None, None, :]
-        x = np.stack([rt[None] * np.cos(az) + drift[0], s * rt[None] * np.sin(az) + drift[1],
-                      np.broadcast_to(wake.z0 + zt[None], az.shape[:1] + zt.shape)], -1)  # (B, nt, n_age, 3)
-        src = np.mod(np.floor((psi_k[:, None] - mid[None, :]) / step + 0.5).astype(int), M)  # (B, n_seg) azimuth bin
-        a_tr, b_tr = x[:, :, :-1].reshape(-1, 3), x[:, :, 1:].reshape(-1, 3)
-        g_tr = (np.arange(nt)[None, :, None] * M + src[:, None, :]).ravel()
-        r_tr = np.broadcast_to(rc[None], (B, nt, rc.shape[1])).ravel()
-        # shed segments where the release azimuth's bin changes along the trailers: outward for the
-        # older bin's ring (its opening edge), inward for the younger's (its closing edge)
-        k_i, i_i = np.nonzero(src[:, 1:] != src[:, :-1])
-        i_i = i_i + 1
-        inner = x[k_i[:, None], np.arange(n)[None, :], i_i[:, None]]
-        outer = x[k_i[:, None], np.arange(1, nt)[None, :], i_i[:, None]]
-        j_i = np.broadcast_to(np.arange(n)[None, :], inner.shape[:2])
-        old, young = src[k_i, i_i][:, None], src[k_i, i_i - 1][:, None]
-        core_sh = rc[np.arange(n)[None, :], np.minimum(i_i[:, None], rc.shape[1] - 1)]
-        a_sh = np.concatenate([inner.reshape(-1, 3), outer.reshape(-1, 3)])
-        b_sh = np.concatenate([outer.reshape(-1, 3), inner.reshape(-1, 3)])
-        g_sh = n_tr + np.concatenate([(j_i * M + old).ravel(), (j_i * M + young).ravel()])
-        r_sh = np.concatenate([core_sh.ravel(), core_sh.ravel()])
-        # bound vortices, root to tip, with the circulation of each blade's own azimuth
-        xb = np.stack([wake.rb[None, :] * np.cos(psi_k[:, None]), s * wake.rb[None, :] * np.sin(psi_k[:, None]),
-                       np.full((B, nt), wake.z0)], -1)
-        m_k = p + phases * np.arange(B)
-        a_bd, b_bd = xb[:, :-1].reshape(-1, 3), xb[:, 1:].reshape(-1, 3)
-        g_bd = n_tr + n_sh + (np.arange(n)[None, :] * M + m_k[:, None]).ravel()
-        r_bd = np.full(g_bd.size, wake.numerics.core_radius_c * wake.tip_chord)
-        # the control points of every blade at this phase
-        cp = np.stack([blade.r[None, :] * np.cos(psi_k[:, None]), s * blade.r[None, :] * np.sin(psi_k[:, None]),
-                       np.zeros((B, n))], -1).reshape(-1, 3)
-        v = grouped_velocity(cp, np.concatenate([a_tr, a_sh, a_bd]), np.concatenate([b_tr, b_sh, b_bd]),
-                             np.concatenate([r_tr, r_sh, r_bd]), np.concatenate([g_tr, g_sh, g_bd]),
-                             n_tr + n_sh + n_bd)
-        trail = v[:, :, :n_tr].reshape(-1, 3, nt, M)
-        if wake.numerics.far_wake:
-            end = np.r_[drift[:, -1], 0.0]
-            trail[:, 2] += wake._far_wake(cp - end)[:, :, None] / M
-        per_gamma = (trail[:, :, 1:] - trail[:, :, :-1] + v[:, :, n_tr:n_tr + n_sh].reshape(-1, 3, n, M)
-                     + v[:, :, n_tr + n_sh:].reshape(-1, 3, n, M))
-        vel = -s * per_gamma.reshape(B, n, 3, n, M).transpose(0, 1, 2, 4, 3).reshape(B, n, 3, M * n)
-        c, sn = np.cos(psi_k)[:, None, None], np.sin(psi_k)[:, None, None]
-        uz, ux, uy = vel[:, :, 2], vel[:, :, 0], vel[:, :, 1]
-        rows = (m_k[:, None] * n + np.arange(n)[None, :]).ravel()
-        out[0, rows] = uz.reshape(B * n, -1)
-        out[1, rows] = (-(-sn * ux + s * c * uy)).reshape(B * n, -1)
-        out[2, rows] = (c * ux + s * sn * uy).reshape(B * n, -1)
-    return out
+    psi_k = step * (p + phases * np.arange(B))
+    az = psi_k[:, None, None] - age[None, None, :]
+    x = np.stack([rt[None] * np.cos(az) + drift[0], s * rt[None] * np.sin(az) + drift[1],
+                  np.broadcast_to(wake.z0 + zt[None], az.shape[:1] + zt.shape)], -1)  # (B, nt, n_age, 3)
+    src = np.mod(np.floor((psi_k[:, None] - mid[None, :]) / step + 0.5).astype(int), M)  # (B, n_seg) azimuth bin
+    a_tr, b_tr = x[:, :, :-1].reshape(-1, 3), x[:, :, 1:].reshape(-1, 3)
+    g_tr = (np.arange(nt)[None, :, None] * M + src[:, None, :]).ravel()
+    r_tr = np.broadcast_to(rc[None], (B, nt, rc.shape[1])).ravel()
+    # shed segments where the release azimuth's bin changes along the trailers: outward for the
+    # older bin's ring (its opening edge), inward for the younger's (its closing edge)
+    k_i, i_i = np.nonzero(src[:, 1:] != src[:, :-1])
+    i_i = i_i + 1
+    inner = x[k_i[:, None], np.arange(n)[None, :], i_i[:, None]]
+    outer = x[k_i[:, None], np.arange(1, nt)[None, :], i_i[:, None]]
+    j_i = np.broadcast_to(np.arange(n)[None, :], inner.shape[:2])
+    old, young = src[k_i, i_i][:, None], src[k_i, i_i - 1][:, None]
+    core_sh = rc[np.arange(n)[None, :], np.minimum(i_i[:, None], rc.shape[1] - 1)]
+    a_sh = np.concatenate([inner.reshape(-1, 3), outer.reshape(-1, 3)])
+    b_sh = np.concatenate([outer.reshape(-1, 3), inner.reshape(-1, 3)])
+    g_sh = n_tr + np.concatenate([(j_i * M + old).ravel(), (j_i * M + young).ravel()])
+    r_sh = np.concatenate([core_sh.ravel(), core_sh.ravel()])
+    # bound vortices, root to tip, with the circulation of each blade's own azimuth
+    xb = np.stack([wake.rb[None, :] * np.cos(psi_k[:, None]), s * wake.rb[None, :] * np.sin(psi_k[:, None]),
+                   np.full((B, nt), wake.z0)], -1)
+    m_k = p + phases * np.arange(B)
+    a_bd, b_bd = xb[:, :-1].reshape(-1, 3), xb[:, 1:].reshape(-1, 3)
+    g_bd = n_tr + n_sh + (np.arange(n)[None, :] * M + m_k[:, None]).ravel()
+    r_bd = np.full(g_bd.size, wake.numerics.core_radius_c * wake.tip_chord)
+    points = np.asarray(points, dtype=float)
+    v = grouped_velocity(points, np.concatenate([a_tr, a_sh, a_bd]), np.concatenate([b_tr, b_sh, b_bd]),
+                         np.concatenate([r_tr, r_sh, r_bd]), np.concatenate([g_tr, g_sh, g_bd]), n_tr + n_sh + n_bd)
+    trail = v[:, :, :n_tr].reshape(-1, 3, nt, M)
+    if wake.numerics.far_wake:
+        end = np.r_[drift[:, -1], 0.0]
+        trail[:, 2] += wake._far_wake(points - end)[:, :, None] / M
+    per_gamma = (trail[:, :, 1:] - trail[:, :, :-1] + v[:, :, n_tr:n_tr + n_sh].reshape(-1, 3, n, M)
+                 + v[:, :, n_tr + n_sh:].reshape(-1, 3, n, M))
+    return -s * per_gamma.transpose(0, 1, 3, 2).reshape(points.shape[0], 3, M * n)
 
 
 def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Environment = Environment(),
