@@ -67,12 +67,13 @@ def tip_crossing(shape, rb, radius: float, distance: float, numerics: WakeNumeri
     force-free far wake) crosses the plane `distance` [m] downstream: (r / R, wake age [rad]); (nan, inf)
     if it does not within the wake's turns. geometry.crossing gives it for Landgrebe's far wake."""
     age = np.linspace(0.0, 2.0 * math.pi * numerics.turns, int(200 * numerics.turns) + 1)
-    r, z, _ = trailer_paths(np.asarray(rb, dtype=float)[-1:], radius, shape, age)
-    k = int(np.searchsorted(z[0], distance))
+    r_all, z_all, _ = trailer_paths(np.asarray(rb, dtype=float), radius, shape, age)  # the shares index all trailers
+    r, z = r_all[-1], z_all[-1]
+    k = int(np.searchsorted(z, distance))
     if k == 0 or k >= age.size:
         return math.nan, math.inf
-    f = (distance - z[0, k - 1]) / (z[0, k] - z[0, k - 1])
-    return float((r[0, k - 1] + f * (r[0, k] - r[0, k - 1])) / radius), float(age[k - 1] + f * (age[k] - age[k - 1]))
+    f = (distance - z[k - 1]) / (z[k] - z[k - 1])
+    return float((r[k - 1] + f * (r[k] - r[k - 1])) / radius), float(age[k - 1] + f * (age[k] - age[k - 1]))
 
 
 class _Flow:
