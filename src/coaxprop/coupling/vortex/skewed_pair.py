@@ -39,7 +39,15 @@ from coaxprop.coupling.vortex.fixed_point import Anderson
 from coaxprop.coupling.vortex.geometry import trailer_paths
 from coaxprop.coupling.vortex.lifting_line import layout, solve_circulation, totals
 from coaxprop.coupling.vortex.rotor import make_wake, shape_of
-from coaxprop.coupling.vortex.skewed import _solution, lattice_velocity, oblique_freestream, project, skewed_influence
+from coaxprop.coupling.vortex.skewed import (
+    INCIDENCE_HALVINGS,
+    _followed,
+    _solution,
+    lattice_velocity,
+    oblique_freestream,
+    project,
+    skewed_influence,
+)
 from coaxprop.coupling.vortex.wake import WakeNumerics
 from coaxprop.errors import CaseError, ConvergenceError
 
@@ -65,11 +73,14 @@ def cross_influence(wake, blade, s: int, z: float, phases: int, target_phases: i
 def tip_crossing(shape, rb, radius: float, distance: float, numerics: WakeNumerics) -> tuple[float, float]:
     """Where the tip trailer of the wake built from `shape` (its own path: Landgrebe's near wake, the
     force-free far wake) crosses the plane `distance` [m] downstream: (r / R, wake age [rad]); (nan, inf)
-    if it does not within the wake's turns. geometry.crossing gives it for Landgrebe's far wake."""
+    if it never does; beyond the wake's turns the trailer is the closing cylinder of its last radius and
+    descent. geometry.crossing gives it for Landgrebe's far wake."""
     age = np.linspace(0.0, 2.0 * math.pi * numerics.turns, int(200 * numerics.turns) + 1)
-    r_all, z_all, _ = trailer_paths(np.asarray(rb, dtype=float), radius, shape, age)  # the shares index all trailers
+    r_all, z_all, rate = trailer_paths(np.asarray(rb, dtype=float), radius, shape, age)  # the shares: all trailers
     r, z = r_all[-1], z_all[-1]
     k = int(np.searchsorted(z, distance))
+    if k >= age.size and rate[-1] > 0.0:  # beyond the turns: the closing cylinder, its last radius and descent
+        return float(r[-1] / radius), float(age[-1] + (distance - z[-1]) / rate[-1])
     if k == 0 or k >= age.size:
         return math.nan, math.inf
     f = (distance - z[k - 1]) / (z[k] - z[k - 1])
@@ -79,8 +90,8 @@ def tip_crossing(shape, rb, radius: float, distance: float, numerics: WakeNumeri
 class _Flow:
     """What the frozen-wake solve of the trim needs: the flight, the azimuths, the assembled influence."""
 
-    def __init__(self, state, phases: int):
-        self.state, self.phases = state, phases
+    def __init__(self, state, phases: int, axial: float, t: float):
+        self.state, self.phases, self.axial, self.t = state, phases, axial, t
         self.base: list = []  # the arriving flows and elements of the last solve
         self.els: list = []
 
@@ -99,8 +110,8 @@ def _solve_at(upper, lower, o, env, flow: _Flow, infl, gamma):
         M = rotor.blade.blades * flow.phases
         psi = 2.0 * math.pi * np.arange(M) / M
         uz, uth, _ = element_inflow(flow.state, rotor.mount, rotor.rotation_sign, b.r, psi)
-        blades += [b] * M
-        base += [(uz[m], rotor.omega * b.r + uth[m]) for m in range(M)]
+        blades += [b] * M  # t times the in-plane flow (the element speeds are linear in it)
+        base += [(flow.axial + flow.t * (uz[m] - flow.axial), rotor.omega * b.r + flow.t * uth[m]) for m in range(M)]
     gamma, els = solve_circulation(blades, env, base, infl, gamma)
     Mu = upper.blade.blades * flow.phases
 
@@ -143,21 +154,42 @@ def solve_skewed_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOpti
                         "oblique flow the pair's relative phase is averaged (got index_angle_deg with an in-plane "
                         f"speed of {math.hypot(v[0], v[1]):.3g} m/s)")
     lower = place_lower(upper, lower, options.spacing)
-    P, numerics = options.wake_phases, numerics_of(options)
+    P = options.wake_phases
     # the start: the pair in the axial part of the flow, trimmed (collectives, circulations, convection)
     axial = solve_vortex_coaxial(upper, lower, options, FlightState(velocity=float(v[2])), environment)
     upper = upper.replace(collective=axial.upper.rotor.collective, rpm=axial.upper.rotor.rpm)
     lower = lower.replace(collective=axial.lower.rotor.collective, rpm=axial.lower.rotor.rpm)
+    Mu, Ml = upper.blade.blades * P, lower.blade.blades * P
+    gu, gl = axial.gamma["upper"], axial.gamma["lower"]
+    start = (upper, lower, axial.upper.thrust, axial.lower.thrust, list(axial.convection), gu, gl,
+             np.r_[np.tile(gu, Mu), np.tile(gl, Ml)])
+
+    def at(t: float, start):
+        return _passes(options, environment, state, np.array([t * v[0], t * v[1], v[2]]), t, start,
+                       axial.landgrebe_r_c_R)
+
+    return _followed(at, 0.0, start, 1.0, INCIDENCE_HALVINGS).solution
+
+
+class _Reached:
+    """A converged pair and its state, the start of the next step of the continuation in incidence."""
+
+    def __init__(self, solution, start):
+        self.solution, self.start = solution, start
+
+
+def _passes(options, environment, state, v, t: float, start, landgrebe: float) -> _Reached:
+    """The wake passes of the pair with the rotor-axes freestream v [m/s] (t times the in-plane flow),
+    from start = (upper, lower, thrusts [N], convection ratios, mean circulations, circulations)."""
+    upper, lower, Tu, Tl, conv, gu, gl, solved = start
+    conv = list(conv)
+    P, numerics = options.wake_phases, numerics_of(options)
     bu, bl = layout(upper, options.vortex_panels), layout(lower, options.vortex_panels)
     Mu, Ml, n_u, n_l = upper.blade.blades * P, lower.blade.blades * P, bu.r.size, bl.r.size
-    Tu, Tl = axial.upper.thrust, axial.lower.thrust
-    gu, gl = axial.gamma["upper"], axial.gamma["lower"]
-    conv = list(axial.convection)
-    solved = np.r_[np.tile(gu, Mu), np.tile(gl, Ml)]
     lam_c = [v[2] / (r.omega * r.radius) for r in (upper, lower)]
     mu = [math.hypot(v[0], v[1]) / (r.omega * r.radius) for r in (upper, lower)]
     trim = _Trim(upper, lower, options, state, environment)
-    flow, accel, jac = _Flow(state, P), None, None
+    flow, accel, jac = _Flow(state, P, float(v[2]), t), None, None
     history: dict[str, list[float]] = {k: [] for k in ("r_c_R", "U_uzadd_m_s", "upper_thrust_N", "lower_thrust_N",
                                                       "upper_torque_Nm", "lower_torque_Nm", "upper_collective_deg",
                                                       "lower_collective_deg", "upper_rpm", "lower_rpm")}
@@ -204,12 +236,12 @@ def solve_skewed_vortex_coaxial(upper: Rotor, lower: Rotor, options: CoaxialOpti
             s_u = _solution(upper, environment, bu, els[:Mu], flow.base[:Mu], psi_u, v)
             s_l = _solution(lower, environment, bl, els[Mu:], flow.base[Mu:], psi_l, v)
             own_l = _disk_mean(bl, skewed_influence(wl_own, bl, v, P)[0] @ g_l)
-            return VortexCoaxialSolution(upper=s_u, lower=s_l, options=options, contraction=Contraction(r_c, age),
-                                         wake_offset=offset, lower_mean_induced=own_l, iterations=it,
-                                         history=history, landgrebe_r_c_R=axial.landgrebe_r_c_R,
-                                         convection=tuple(conv_new), index_angle=None,
-                                         gamma={"upper": gu_new, "lower": gl_new, "upper_r_m": bu.r,
-                                                "lower_r_m": bl.r})
+            sol = VortexCoaxialSolution(upper=s_u, lower=s_l, options=options, contraction=Contraction(r_c, age),
+                                        wake_offset=offset, lower_mean_induced=own_l, iterations=it,
+                                        history=history, landgrebe_r_c_R=landgrebe, convection=tuple(conv_new),
+                                        index_angle=None, gamma={"upper": gu_new, "lower": gl_new,
+                                                                 "upper_r_m": bu.r, "lower_r_m": bl.r})
+            return _Reached(sol, (upper, lower, lu[0], lo[0], conv_new, gu_new, gl_new, solved))
         accel = accel or Anderson(size)
         x = accel.step(p, p_new)
         Tu, Tl, conv = float(x[0]), float(x[1]), list(x[2:4])
