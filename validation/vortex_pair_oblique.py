@@ -40,7 +40,11 @@ def main() -> None:
             d["flight"] = {"velocity_m_s": mu * tip, "inflow_angle_deg": 90.0 if mu > 0 else 0.0}
             d["coaxial"]["interference"] = model
             t = time.perf_counter()
-            res = coaxprop.solve_case(d)
+            try:
+                res = coaxprop.solve_case(d)
+            except coaxprop.errors.ConvergenceError as e:
+                print(f"model {model} mu {mu}: not converged ({e}) {time.perf_counter() - t:.1f} s", flush=True)
+                continue
             up, low, c = res["rotors"]["upper"], res["rotors"]["lower"], res["coaxial"]
             power = up["power_W"] + low["power_W"]
             hover.setdefault(model, power)
