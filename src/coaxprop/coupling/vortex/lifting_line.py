@@ -53,7 +53,6 @@ SPURIOUS_SPEED = 2.0
 PSEUDO_TAU0 = 1.0  # the first pseudo-time step (the relaxation's own time scale is 1)
 PSEUDO_TAU_MIN = 1e-3  # below it a step is taken whatever the residual (the relaxation may pass a maximum)
 PSEUDO_ITERATIONS = 300
-PSEUDO_STALL = 300  # pseudo-time steps without halving the residual before the relaxation is given up
 PSEUDO_RISE = 4.0  # a step that raises the residual more than this is cut (the relaxation may pass a maximum)
 
 
@@ -210,7 +209,7 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
 
     gamma = np.zeros(n) if gamma0 is None else np.array(gamma0, dtype=float)
     res, g1, uz, ut = residual(gamma)
-    tau, best, since = PSEUDO_TAU0, math.inf, 0
+    tau = PSEUDO_TAU0
     for _ in range(PSEUDO_ITERATIONS if pseudo_time else NEWTON_ITERATIONS):
         if np.all(np.abs(res) <= NEWTON_TOLERANCE * scale):
             break
@@ -221,10 +220,6 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
         if pseudo_time:
             gamma, tau, (res, g1, uz, ut) = _pseudo_time_step(jac, residual, gamma, (res, g1, uz, ut), scale,
                                                               tau)
-            norm = float(np.linalg.norm(res / scale))
-            best, since = (norm, 0) if norm < 0.5 * best else (best, since + 1)
-            if since > PSEUDO_STALL:  # a cycle (no stable state near): leave it to the continuation
-                return None
             continue
         try:
             step = -np.linalg.solve(jac, res)
