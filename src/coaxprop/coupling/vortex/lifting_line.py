@@ -1,12 +1,18 @@
 """A rotor blade as a lifting line in its vortex wake: panels, element loads, and the circulation
 that is consistent with the wakes it sheds (no momentum theory).
 
-The blade from its first station to the tip is cut into n panels with cosine-spaced edges
-rb_k = r_1 + (R - r_1)(1 - cos(pi k / n)) / 2 (fine at root and tip) and a control point in the
-middle of each in the angle, r_1 + (R - r_1)(1 - cos(pi (k + 1/2) / n)) / 2 (the semicircle rule of
-vortex-lattice methods, e.g. Katz & Plotkin: with the control point at the panel's radial middle the
-tip panel's circulation stays near a third of the peak however fine the panels; in the angle it
-falls as the panel does). At a control point the air arrives with
+The blade from its first station to the tip is cut into n panels with half-cosine (sine) spaced
+edges rb_k = r_1 + (R - r_1) sin(pi k / (2 n)) (fine at the tip, where the tip vortex rolls up, and
+even at the root) and a control point in the middle of each in the angle, r_1 + (R - r_1)
+sin(pi (k + 1/2) / (2 n)) (the semicircle rule of vortex-lattice methods, e.g. Katz & Plotkin: with
+the control point at the panel's radial middle the tip panel's circulation stays near a third of the
+peak however fine the panels; in the angle it falls as the panel does). The full cosine spacing,
+fine at the root too, put the first control point a quarter of a 0.003-span panel (under a
+hundredth of the root chord) from the root trailer, whose self-induction there (about 1 / (4 pi h))
+made a stalled root section's equation non-unique: past stall (dcl / dalpha < 0) the downwash of a
+larger circulation lowers the angle of attack and so raises the lift, a feedback of gain over 1 at
+that self-induction, and the Newton step cycled or found a spurious root (docs/vortex-wake.md,
+"Robustness in oblique flow"). At a control point the air arrives with
 
     U_z = U_z,free + v_z,     U_t = Omega r + U_theta,free + v_theta       (docs/method.md section 1)
 
@@ -20,7 +26,10 @@ momentum balance), so
 Since v = G Gamma with G fixed by the wake geometry, the circulation is the root of
 Gamma - Gamma'(G Gamma) = 0, solved by Newton's method with each element's own derivatives of
 Gamma' with respect to U_z and U_t (forward differences) chained through G; a step that does not
-lower the largest residual is halved (up to BACKTRACKS times).
+lower the largest residual is halved (up to BACKTRACKS times). Where that fails (sections at a stall
+kink make the step cycle), the same Jacobian drives a pseudo-transient relaxation (_pseudo_time_step),
+and where that fails too, continuation from the attached flow of smaller angles of attack, then from
+the elements without induction (solve_circulation).
 """
 from __future__ import annotations
 
@@ -41,6 +50,10 @@ STEP_LIMIT = 0.05  # the largest change of a circulation in one Newton step, ove
 BACKTRACKS = 8  # step halvings before a Newton step is taken whatever the residual
 CONTINUATION = (0.5, 0.7, 0.85, 0.95, 1.0)  # pitch (then induction) fractions of the fallback starts
 SPURIOUS_SPEED = 2.0
+PSEUDO_TAU0 = 1.0  # the first pseudo-time step (the relaxation's own time scale is 1)
+PSEUDO_TAU_MIN = 1e-3  # below it a step is taken whatever the residual (the relaxation may pass a maximum)
+PSEUDO_ITERATIONS = 300
+PSEUDO_RISE = 4.0  # a step that raises the residual more than this is cut (the relaxation may pass a maximum)
 
 
 @dataclass(frozen=True)
@@ -57,12 +70,12 @@ class LiftingBlade:
 
 
 def layout(rotor: Rotor, panels: int) -> LiftingBlade:
-    """The lifting line of a rotor with `panels` cosine-spaced panels from its first section to the tip."""
+    """The lifting line of a rotor with `panels` half-cosine-spaced panels from its first section to the tip."""
     b = rotor.blade
     r1, R = float(b.r[0]), float(b.r[-1])
     k = np.arange(panels + 1)
-    rb = r1 + (R - r1) * (1.0 - np.cos(np.pi * k / panels)) / 2.0
-    r = r1 + (R - r1) * (1.0 - np.cos(np.pi * (k[:-1] + 0.5) / panels)) / 2.0
+    rb = r1 + (R - r1) * np.sin(0.5 * np.pi * k / panels)
+    r = r1 + (R - r1) * np.sin(0.5 * np.pi * (k[:-1] + 0.5) / panels)
     chord, twist = b.interpolate(r)
     return LiftingBlade(rotor=rotor, rb=rb, r=r, dr=np.diff(rb), chord=chord, pitch=twist + rotor.collective)
 
@@ -108,8 +121,8 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     base : list of (uz, ut) [m/s] per blade: the arriving flow without any wake (Omega r included)
     influence : dict (i, j) -> array (3, n_i, n_j): the axial, azimuthal and radial velocity [m/s] at
         blade i's control points per unit Gamma of blade j's panels (wake.py, projected)
-    gamma0 : initial circulations (concatenated), or None: continuation in pitch from zero circulation
-        at half the pitch (CONTINUATION), which keeps to the attached branch
+    gamma0 : initial circulations (concatenated), or None: continuation from zero circulation at half
+        the angle of attack of the arriving flow (CONTINUATION), which keeps to the attached branch
 
     Returns
     -------
@@ -125,26 +138,27 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     uz0 = np.concatenate([np.asarray(b[0], float) for b in base])
     ut0 = np.concatenate([np.asarray(b[1], float) for b in base])
     fastest = max(float(np.max(np.hypot(uz0, ut0))), 1e-300)
-    gamma = None if gamma0 is None else _newton(blades, env, cuts, (uz0, ut0), (Gz, Gt), gamma0, fastest)
+    arriving, influence_zt = (uz0, ut0), (Gz, Gt)
+    gamma = None if gamma0 is None else _newton(blades, env, cuts, arriving, influence_zt, gamma0, fastest)
+    if gamma is None and gamma0 is not None:
+        # the start is near but the Newton step cycles (a section at its stall kink): relax in pseudo-time
+        gamma = _newton(blades, env, cuts, arriving, influence_zt, gamma0, fastest, pseudo_time=True)
     if gamma is None:
         # without a start, or from a start on the stalled side of cl_max (a polar falling beyond it makes
-        # the lifting line's solution non-unique): continue from the attached flow of smaller pitches
-        gamma = np.zeros(n)
-        for t in CONTINUATION:
-            pitched = [dataclasses.replace(bl, pitch=t * bl.pitch) for bl in blades]
-            gamma = _newton(pitched, env, cuts, (uz0, ut0), (Gz, Gt), gamma, fastest)
-            if gamma is None:
-                break
+        # the lifting line's solution non-unique): continue from the attached flow of smaller angles of
+        # attack, the pitch turned towards the arriving flow's angle phi_0 (zero in hover: t times the pitch)
+        phi0 = np.arctan2(uz0, ut0)
+        gamma = _continued(env, cuts, fastest,
+                           [([dataclasses.replace(bl, pitch=phi0[cuts[i]:cuts[i + 1]] + t * (bl.pitch
+                                                  - phi0[cuts[i]:cuts[i + 1]])) for i, bl in enumerate(blades)],
+                             arriving, influence_zt) for t in CONTINUATION])
     if gamma is None:
         # or from the blade elements without any induction (a unique state) to the full wake's
-        gamma = np.zeros(n)
-        for t in CONTINUATION:
-            gamma = _newton(blades, env, cuts, (uz0, ut0), (t * Gz, t * Gt), gamma, fastest)
-            if gamma is None:
-                break
+        gamma = _continued(env, cuts, fastest, [(blades, arriving, (t * Gz, t * Gt)) for t in CONTINUATION])
     if gamma is None:
         raise ConvergenceError(f"vortex wake: the blade circulation did not converge in {NEWTON_ITERATIONS} "
-                               "Newton steps, from the last pass's circulation nor by continuation in pitch")
+                               f"Newton steps nor {PSEUDO_ITERATIONS} pseudo-time steps, from the last pass's "
+                               "circulation nor by continuation in the angle of attack or the induction")
     uz, ut = uz0 + Gz @ gamma, ut0 + Gt @ gamma
     out = []
     for i, bl in enumerate(blades):
@@ -156,7 +170,23 @@ def solve_circulation(blades, env: Environment, base, influence, gamma0=None):
     return gamma, out
 
 
-def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = math.inf):
+def _continued(env, cuts, fastest, path, gamma=None):
+    """The circulation followed along `path`, a list of (blades, arriving flow, influence) ending at the
+    problem's own, from gamma (None: zero): each step from the last one's root by Newton's method, else
+    by the pseudo-time relaxation; None where a step fails."""
+    gamma = np.zeros(cuts[-1]) if gamma is None else gamma
+    for blades, arriving, (Gz, Gt) in path:
+        step = _newton(blades, env, cuts, arriving, (Gz, Gt), gamma, fastest)
+        if step is None:
+            step = _newton(blades, env, cuts, arriving, (Gz, Gt), gamma, fastest, pseudo_time=True)
+        if step is None:
+            return None
+        gamma = step
+    return gamma
+
+
+def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = math.inf,
+            pseudo_time: bool = False):
     """Newton's method on Gamma - Gamma'(G Gamma) = 0 from gamma0 (None: zero); None if it does not converge,
     or converges to the spurious state where a circulation induces at its own control point (next to its
     trailer) a flow over SPURIOUS_SPEED times the largest arriving speed `fastest` that sustains it (post-stall
@@ -179,13 +209,18 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
 
     gamma = np.zeros(n) if gamma0 is None else np.array(gamma0, dtype=float)
     res, g1, uz, ut = residual(gamma)
-    for _ in range(NEWTON_ITERATIONS):
+    tau = PSEUDO_TAU0
+    for _ in range(PSEUDO_ITERATIONS if pseudo_time else NEWTON_ITERATIONS):
         if np.all(np.abs(res) <= NEWTON_TOLERANCE * scale):
             break
         h = 1e-7 * speed
         dz = (gamma_of(uz + h, ut) - g1) / h
         dt = (gamma_of(uz, ut + h) - g1) / h
         jac = np.eye(n) - dz[:, None] * Gz - dt[:, None] * Gt
+        if pseudo_time:
+            gamma, tau, (res, g1, uz, ut) = _pseudo_time_step(jac, residual, gamma, (res, g1, uz, ut), scale,
+                                                              tau)
+            continue
         try:
             step = -np.linalg.solve(jac, res)
         except np.linalg.LinAlgError:
@@ -208,6 +243,29 @@ def _newton(blades, env, cuts, arriving, influence, gamma0, fastest: float = mat
         return None
     return gamma
 
+
+def _pseudo_time_step(jac, residual, gamma, current, scale, tau):
+    """One step of the pseudo-transient relaxation dGamma / dtau = -(Gamma - Gamma'(G Gamma)) (Kelley & Keyes
+    1998): the linearly implicit Euler step (I / tau + J) dGamma = -R, the pseudo-time step tau growing as the
+    residual falls (switched evolution relaxation, Mulder & van Leer 1985: tau_k+1 = tau_k |R_k| / |R_k+1|, so
+    the step becomes Newton's near the root); a step that raises the residual over PSEUDO_RISE times is
+    refused and tau cut to a quarter, down to PSEUDO_TAU_MIN, where every step is taken. Unlike Newton's step it
+    follows the relaxation of the circulation towards what the elements give, which settles on a stable
+    state where sections at their stall kink make the Newton step cycle. current: residual(gamma); returns
+    gamma, tau and residual(gamma) after the step."""
+    n, res = gamma.size, current[0]
+    norm = float(np.linalg.norm(res / scale))
+    try:
+        step = -np.linalg.solve(jac + np.eye(n) / tau, res)
+    except np.linalg.LinAlgError:
+        return gamma, 0.25 * tau, current
+    big = np.max(np.abs(step) / scale)
+    step = step * min(1.0, STEP_LIMIT / big) if big > 0.0 else step
+    trial = residual(gamma + step)
+    new = float(np.linalg.norm(trial[0] / scale))
+    if new < PSEUDO_RISE * norm or tau <= PSEUDO_TAU_MIN:
+        return gamma + step, float(np.clip(tau * norm / max(new, 1e-300), PSEUDO_TAU_MIN, 1e12)), trial
+    return gamma, max(0.25 * tau, PSEUDO_TAU_MIN), current
 
 
 def totals(blade: LiftingBlade, el: Elements) -> tuple[float, float]:

@@ -42,6 +42,7 @@ from coaxprop.coupling.vortex.wake import RotorWake, WakeNumerics
 from coaxprop.errors import CaseError, ConvergenceError
 
 GEOMETRY_ITERATIONS = 60
+INCIDENCE_HALVINGS = 3  # continuation in the in-plane flow: at most 2^3 steps from the axial solution
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,7 @@ class SkewedVortexRotorSolution:
     gamma: np.ndarray
     skew_angle: float
     iterations: int
+    start: tuple = ()  # (CT, mean circulation, circulations): the converged state, a start for a nearby flow
 
 
 def oblique_freestream(rotor: Rotor, state: FlightState, key: str) -> np.ndarray:
@@ -75,6 +77,33 @@ def skewed_influence(wake: RotorWake, blade: LiftingBlade, inplane, phases: int)
 
     inplane: the in-plane freestream (U_x, U_y) in rotor axes [m/s] that carries the wake."""
     B, s, n = wake.shape.blades, wake.s, blade.r.size
+    M = B * phases
+    step = 2.0 * math.pi / M
+    out = np.zeros((3, M * n, M * n))
+    for p in range(phases):
+        psi_k = step * (p + phases * np.arange(B))
+        cp = np.stack([blade.r[None, :] * np.cos(psi_k[:, None]), s * blade.r[None, :] * np.sin(psi_k[:, None]),
+                       np.full((B, n), wake.z0)], -1).reshape(-1, 3)
+        vel = lattice_velocity(wake, inplane, phases, p, cp).reshape(B, n, 3, M * n)
+        m_k = p + phases * np.arange(B)
+        rows = (m_k[:, None] * n + np.arange(n)[None, :]).ravel()
+        out[:, rows] = project(vel, psi_k, s).reshape(3, B * n, -1)
+    return out
+
+
+def project(vel, psi, s: int) -> np.ndarray:
+    """(3, ...): U_z, U_theta, U_r of velocities vel (n_psi, n, 3, cols) [m/s] in rotor axes at blades of
+    rotation sign s at azimuths psi (n_psi,) (docs/method.md section 1, induction.py)."""
+    c, sn = np.cos(psi)[:, None, None], np.sin(psi)[:, None, None]
+    ux, uy, uz = vel[:, :, 0], vel[:, :, 1], vel[:, :, 2]
+    return np.stack([uz, -(-sn * ux + s * c * uy), c * ux + s * sn * uy])
+
+
+def lattice_velocity(wake: RotorWake, inplane, phases: int, p: int, points) -> np.ndarray:
+    """(n_p, 3, M n): the velocity [m/s] at points (n_p, 3) [m] per unit Gamma of each panel j at each
+    azimuth bin m (column m n + j) of the wake's skewed ring lattice with its blades at phase p (module
+    doc): trailers, shed segments and bound vortices, with the far-wake cylinders."""
+    B, s, n = wake.shape.blades, wake.s, wake.rb.size - 1
     M, nt = B * phases, n + 1
     step = 2.0 * math.pi / M
     age = wake.ages()
@@ -83,56 +112,44 @@ def skewed_influence(wake: RotorWake, blade: LiftingBlade, inplane, phases: int)
     drift = np.asarray(inplane, dtype=float)[:2, None] * age[None, :] / wake.omega  # (2, n_age)
     mid = 0.5 * (age[1:] + age[:-1])
     n_tr, n_sh, n_bd = nt * M, n * M, n * M  # groups: trailers (b, m), shed and bound (j, m)
-    out = np.zeros((3, M * n, M * n))
-    for p in range(phases):
-        psi_k = step * (p + phases * np.arange(B))
-        az = psi_k[:, None, None] - age[None, None, :]
-        x = np.stack([rt[None] * np.cos(az) + drift[0], s * rt[None] * np.sin(az) + drift[1],
-                      np.broadcast_to(wake.z0 + zt[None], az.shape[:1] + zt.shape)], -1)  # (B, nt, n_age, 3)
-        src = np.mod(np.floor((psi_k[:, None] - mid[None, :]) / step + 0.5).astype(int), M)  # (B, n_seg) azimuth bin
-        a_tr, b_tr = x[:, :, :-1].reshape(-1, 3), x[:, :, 1:].reshape(-1, 3)
-        g_tr = (np.arange(nt)[None, :, None] * M + src[:, None, :]).ravel()
-        r_tr = np.broadcast_to(rc[None], (B, nt, rc.shape[1])).ravel()
-        # shed segments where the release azimuth's bin changes along the trailers: outward for the
-        # older bin's ring (its opening edge), inward for the younger's (its closing edge)
-        k_i, i_i = np.nonzero(src[:, 1:] != src[:, :-1])
-        i_i = i_i + 1
-        inner = x[k_i[:, None], np.arange(n)[None, :], i_i[:, None]]
-        outer = x[k_i[:, None], np.arange(1, nt)[None, :], i_i[:, None]]
-        j_i = np.broadcast_to(np.arange(n)[None, :], inner.shape[:2])
-        old, young = src[k_i, i_i][:, None], src[k_i, i_i - 1][:, None]
-        core_sh = rc[np.arange(n)[None, :], np.minimum(i_i[:, None], rc.shape[1] - 1)]
-        a_sh = np.concatenate([inner.reshape(-1, 3), outer.reshape(-1, 3)])
-        b_sh = np.concatenate([outer.reshape(-1, 3), inner.reshape(-1, 3)])
-        g_sh = n_tr + np.concatenate([(j_i * M + old).ravel(), (j_i * M + young).ravel()])
-        r_sh = np.concatenate([core_sh.ravel(), core_sh.ravel()])
-        # bound vortices, root to tip, with the circulation of each blade's own azimuth
-        xb = np.stack([wake.rb[None, :] * np.cos(psi_k[:, None]), s * wake.rb[None, :] * np.sin(psi_k[:, None]),
-                       np.full((B, nt), wake.z0)], -1)
-        m_k = p + phases * np.arange(B)
-        a_bd, b_bd = xb[:, :-1].reshape(-1, 3), xb[:, 1:].reshape(-1, 3)
-        g_bd = n_tr + n_sh + (np.arange(n)[None, :] * M + m_k[:, None]).ravel()
-        r_bd = np.full(g_bd.size, wake.numerics.core_radius_c * wake.tip_chord)
-        # the control points of every blade at this phase
-        cp = np.stack([blade.r[None, :] * np.cos(psi_k[:, None]), s * blade.r[None, :] * np.sin(psi_k[:, None]),
-                       np.zeros((B, n))], -1).reshape(-1, 3)
-        v = grouped_velocity(cp, np.concatenate([a_tr, a_sh, a_bd]), np.concatenate([b_tr, b_sh, b_bd]),
-                             np.concatenate([r_tr, r_sh, r_bd]), np.concatenate([g_tr, g_sh, g_bd]),
-                             n_tr + n_sh + n_bd)
-        trail = v[:, :, :n_tr].reshape(-1, 3, nt, M)
-        if wake.numerics.far_wake:
-            end = np.r_[drift[:, -1], 0.0]
-            trail[:, 2] += wake._far_wake(cp - end)[:, :, None] / M
-        per_gamma = (trail[:, :, 1:] - trail[:, :, :-1] + v[:, :, n_tr:n_tr + n_sh].reshape(-1, 3, n, M)
-                     + v[:, :, n_tr + n_sh:].reshape(-1, 3, n, M))
-        vel = -s * per_gamma.reshape(B, n, 3, n, M).transpose(0, 1, 2, 4, 3).reshape(B, n, 3, M * n)
-        c, sn = np.cos(psi_k)[:, None, None], np.sin(psi_k)[:, None, None]
-        uz, ux, uy = vel[:, :, 2], vel[:, :, 0], vel[:, :, 1]
-        rows = (m_k[:, None] * n + np.arange(n)[None, :]).ravel()
-        out[0, rows] = uz.reshape(B * n, -1)
-        out[1, rows] = (-(-sn * ux + s * c * uy)).reshape(B * n, -1)
-        out[2, rows] = (c * ux + s * sn * uy).reshape(B * n, -1)
-    return out
+    psi_k = step * (p + phases * np.arange(B))
+    az = psi_k[:, None, None] - age[None, None, :]
+    x = np.stack([rt[None] * np.cos(az) + drift[0], s * rt[None] * np.sin(az) + drift[1],
+                  np.broadcast_to(wake.z0 + zt[None], az.shape[:1] + zt.shape)], -1)  # (B, nt, n_age, 3)
+    src = np.mod(np.floor((psi_k[:, None] - mid[None, :]) / step + 0.5).astype(int), M)  # (B, n_seg) azimuth bin
+    a_tr, b_tr = x[:, :, :-1].reshape(-1, 3), x[:, :, 1:].reshape(-1, 3)
+    g_tr = (np.arange(nt)[None, :, None] * M + src[:, None, :]).ravel()
+    r_tr = np.broadcast_to(rc[None], (B, nt, rc.shape[1])).ravel()
+    # shed segments where the release azimuth's bin changes along the trailers: outward for the
+    # older bin's ring (its opening edge), inward for the younger's (its closing edge)
+    k_i, i_i = np.nonzero(src[:, 1:] != src[:, :-1])
+    i_i = i_i + 1
+    inner = x[k_i[:, None], np.arange(n)[None, :], i_i[:, None]]
+    outer = x[k_i[:, None], np.arange(1, nt)[None, :], i_i[:, None]]
+    j_i = np.broadcast_to(np.arange(n)[None, :], inner.shape[:2])
+    old, young = src[k_i, i_i][:, None], src[k_i, i_i - 1][:, None]
+    core_sh = rc[np.arange(n)[None, :], np.minimum(i_i[:, None], rc.shape[1] - 1)]
+    a_sh = np.concatenate([inner.reshape(-1, 3), outer.reshape(-1, 3)])
+    b_sh = np.concatenate([outer.reshape(-1, 3), inner.reshape(-1, 3)])
+    g_sh = n_tr + np.concatenate([(j_i * M + old).ravel(), (j_i * M + young).ravel()])
+    r_sh = np.concatenate([core_sh.ravel(), core_sh.ravel()])
+    # bound vortices, root to tip, with the circulation of each blade's own azimuth
+    xb = np.stack([wake.rb[None, :] * np.cos(psi_k[:, None]), s * wake.rb[None, :] * np.sin(psi_k[:, None]),
+                   np.full((B, nt), wake.z0)], -1)
+    m_k = p + phases * np.arange(B)
+    a_bd, b_bd = xb[:, :-1].reshape(-1, 3), xb[:, 1:].reshape(-1, 3)
+    g_bd = n_tr + n_sh + (np.arange(n)[None, :] * M + m_k[:, None]).ravel()
+    r_bd = np.full(g_bd.size, wake.numerics.core_radius_c * wake.tip_chord)
+    points = np.asarray(points, dtype=float)
+    v = grouped_velocity(points, np.concatenate([a_tr, a_sh, a_bd]), np.concatenate([b_tr, b_sh, b_bd]),
+                         np.concatenate([r_tr, r_sh, r_bd]), np.concatenate([g_tr, g_sh, g_bd]), n_tr + n_sh + n_bd)
+    trail = v[:, :, :n_tr].reshape(-1, 3, nt, M)
+    if wake.numerics.far_wake:
+        end = np.r_[drift[:, -1], 0.0]
+        trail[:, 2] += wake._far_wake(points - end)[:, :, None] / M
+    per_gamma = (trail[:, :, 1:] - trail[:, :, :-1] + v[:, :, n_tr:n_tr + n_sh].reshape(-1, 3, n, M)
+                 + v[:, :, n_tr + n_sh:].reshape(-1, 3, n, M))
+    return -s * per_gamma.transpose(0, 1, 3, 2).reshape(points.shape[0], 3, M * n)
 
 
 def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Environment = Environment(),
@@ -165,16 +182,47 @@ def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Env
     v = oblique_freestream(rotor, state, "flight")
     blade = layout(rotor, panels)
     R, omega, B = rotor.radius, rotor.omega, rotor.blade.blades
-    M, n = B * phases, blade.r.size
+    M = B * phases
     psi = 2.0 * math.pi * np.arange(M) / M
-    uz, uth, ur = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi)
-    base = [(uz[m], omega * blade.r + uth[m]) for m in range(M)]
-    lam_c, mu = v[2] / (omega * R), math.hypot(v[0], v[1]) / (omega * R)
+    uz, uth, _ = element_inflow(state, rotor.mount, rotor.rotation_sign, blade.r, psi)
     q = environment.density * math.pi * R**2 * (omega * R) ** 2
     # the start: the rotor in the axial part of the flow alone (its own wake, steady), for every azimuth
     axial = solve_vortex_rotor(rotor, FlightState(velocity=float(v[2])), environment, numerics, panels, tolerance)
-    g_mean = axial.gamma
-    CT_wake, accel, solved = axial.solution.thrust / q, None, np.tile(g_mean, M)
+    start = (axial.solution.thrust / q, axial.gamma, np.tile(axial.gamma, M))
+
+    def at(t: float, start):
+        """The rotor with t times the in-plane flow (the element speeds are linear in it), from `start`."""
+        v_t = np.array([t * v[0], t * v[1], v[2]])
+        base = [(v[2] + t * (uz[m] - v[2]), omega * blade.r + t * uth[m]) for m in range(M)]
+        return _periodic(rotor, environment, blade, numerics, phases, tolerance, v_t, base, psi, start)
+
+    return _followed(at, 0.0, start, 1.0, INCIDENCE_HALVINGS)
+
+
+def _followed(at, t0: float, start, t: float, depth: int):
+    """at(t, start) from the state `start` of t0; where it fails, by way of the midway flow first (continuation
+    in the in-plane flow, i.e. the incidence, `depth` halvings deep): the first pass of a wake skewed at once
+    from the axial solution leaves sections in deep stall that the lifting line cannot reach (lifting_line.py)."""
+    try:
+        return at(t, start)
+    except ConvergenceError:
+        if depth == 0:
+            raise
+    tm = 0.5 * (t0 + t)
+    mid = _followed(at, t0, start, tm, depth - 1)
+    return _followed(at, tm, mid.start, t, depth - 1)
+
+
+def _periodic(rotor, environment, blade, numerics, phases, tolerance, v, base, psi, start):
+    """The passes of the skewed wake geometry and the circulation in it (module doc) for the rotor-axes
+    freestream v [m/s] and the arriving element flows base, from start = (CT of the wake, its mean
+    circulation, the circulations at the M azimuths)."""
+    R, omega = rotor.radius, rotor.omega
+    M, n = psi.size, blade.r.size
+    lam_c, mu = v[2] / (omega * R), math.hypot(v[0], v[1]) / (omega * R)
+    q = environment.density * math.pi * R**2 * (omega * R) ** 2
+    CT_wake, g_mean, solved = start
+    accel = None
     for it in range(1, GEOMETRY_ITERATIONS + 1):
         shape = shape_of(rotor, environment, blade, CT_wake * q, g_mean, lam_c, numerics.far_wake_descent,
                          free_axial=lam_c, inplane=mu)
@@ -191,7 +239,8 @@ def solve_skewed_vortex_rotor(rotor: Rotor, state: FlightState, environment: Env
             sol = _solution(rotor, environment, blade, els, base, psi, v)
             rate = shape.far_rates[-1] if len(shape.far_rates) else lam_c
             return SkewedVortexRotorSolution(solution=sol, blade=blade, wake=wake, gamma=solved.reshape(M, n),
-                                             skew_angle=math.atan2(mu, rate), iterations=it)
+                                             skew_angle=math.atan2(mu, rate), iterations=it,
+                                             start=(CT, g_new, solved))
         accel = accel or Anderson(size)
         x = accel.step(p, p_new)
         CT_wake, g_mean = float(x[0]), x[1:]
