@@ -121,22 +121,46 @@ def tip_shares(edges, r, gamma) -> np.ndarray:
     return np.clip((edges - r_p) / width, 0.0, 1.0)
 
 
-def peak_vertex(r, gamma) -> tuple[float, float]:
-    """Radius [m] and value of the outermost maximum of the circulation (scanning in from the tip while it
-    rises), refined to the vertex of the parabola through it and its neighbours: where two neighbours are
-    equal both parabolas put it midway between them, so it moves continuously from panel to panel."""
+def peak_vertex(r, gamma, end: int | None = None) -> tuple[float, float]:
+    """Radius [m] and value of the circulation's outer peak, a continuous function of the circulation.
+
+    The outermost maximum k_1 (scanning in from the tip, or from index `end`, while the circulation
+    rises), refined to the vertex (r_1, Gamma_1) of the parabola through it and its neighbours: where
+    two neighbours are equal both parabolas put it midway between them, so it moves continuously from
+    panel to panel. Where the circulation inboard of it rises above Gamma(k_1) again (a plateau with a
+    shallow dip, as on a twisted propeller whose root is stalled), that outermost maximum stops being
+    one the moment its dip fills in, and the peak would jump inward to the next; instead the peak is
+    moved towards the inboard peak (r_i, Gamma_i, this rule applied inboard of the dip) by
+
+        s = (Gamma_i - Gamma(k_1)) / (Gamma_i - Gamma_d),   r_p = r_1 + s (r_i - r_1),
+        Gamma_p = Gamma_1 + s (Gamma_i - Gamma_1),
+
+    Gamma_d the dip's least circulation: s = 0 where the inboard circulation does not exceed the outer
+    maximum (the outer peak alone, as before), s -> 1 as the dip fills in (Gamma_d -> Gamma(k_1)),
+    where the scan would pass it. Without it the wake's shape jumped between two states and its
+    iteration alternated between them (docs/vortex-wake.md, "The stalled root in hover")."""
     g = np.asarray(gamma, dtype=float)
-    k = g.size - 1
+    k = g.size - 1 if end is None else end
     while k > 0 and g[k - 1] >= g[k]:
         k -= 1
     if k == 0 or k == g.size - 1:
-        return float(r[k]), float(g[k])
-    x, y = r[k - 1:k + 2], g[k - 1:k + 2]
-    a, b, c = np.polyfit(x - x[1], y, 2)
-    if a >= 0.0:
-        return float(r[k]), float(g[k])
-    dx = float(np.clip(-b / (2.0 * a), x[0] - x[1], x[2] - x[1]))
-    return float(x[1] + dx), float(c + b * dx + a * dx * dx)
+        r_1, g_1 = float(r[k]), float(g[k])
+    else:
+        x, y = r[k - 1:k + 2], g[k - 1:k + 2]
+        a, b, c = np.polyfit(x - x[1], y, 2)
+        if a >= 0.0:
+            r_1, g_1 = float(r[k]), float(g[k])
+        else:
+            dx = float(np.clip(-b / (2.0 * a), x[0] - x[1], x[2] - x[1]))
+            r_1, g_1 = float(x[1] + dx), float(c + b * dx + a * dx * dx)
+    if k == 0 or float(np.max(g[:k])) <= g[k]:
+        return r_1, g_1
+    d = k - 1  # the dip: scanning in from k while the circulation falls
+    while d > 0 and g[d - 1] <= g[d]:
+        d -= 1
+    r_i, g_i = peak_vertex(r, g, d)
+    s = float(np.clip((g_i - g[k]) / (g_i - g[d]), 0.0, 1.0)) if g_i > g[k] else 0.0
+    return r_1 + s * (r_i - r_1), g_1 + s * (g_i - g_1)
 
 
 def tip_descent_rates(shape: WakeShape) -> tuple[float, float]:
