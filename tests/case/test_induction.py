@@ -5,6 +5,7 @@ block, and the sweep's per-point path."""
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 import math
 
 import numpy as np
@@ -150,3 +151,31 @@ def test_a_blade_at_zero_lift_sheds_no_wake_and_takes_the_profile_power():
     power = 2 * 0.5 * 1.225 * omega**3 * 0.011 * np.trapezoid(c * x**3, x)
     assert r["thrust_N"] == 0.0
     assert r["power_W"] == pytest.approx(power, rel=1e-3)
+
+
+def test_the_apc_in_hover_with_a_stalled_root_settles_on_one_wake():
+    """The APC 10x5 (tests/data geometry, a NACA 4412-like polar with cl_max 1.4) in static thrust: its
+    root sections sit at 25-35 deg angle of attack (post-stall), and its circulation has a plateau
+    from 0.55 to 0.8 R whose shallow dip came and went between passes, so the circulation's outer peak
+    (where the tip vortex's vorticity starts) jumped between 0.60 and 0.78 R and the wake geometry
+    alternated between two states (thrust 4.016 / 3.997 N) for 60 passes. With the peak continuous it
+    settles; the thrust lies below the BEMT's (the vortex wake's thrust is 3-8 % below BEMT's on this
+    propeller) and changes little with the panels."""
+    rotor = {"name": "p", "blades": 2, "radius_m": 0.127, "hub_radius_m": 0.0127, "rpm": 5400.0,
+             "geometry_file": str(Path(__file__).resolve().parents[1] / "data" / "apce_10x5_geometry.csv"),
+             "n_sections": 50, "spacing": "cosine",
+             "airfoil": {"cl_alpha_per_rad": 6.0, "alpha0_deg": -4.0, "cl_max": 1.4, "cl_min": -0.8,
+                         "cd0": 0.012, "cd2_per_rad2": 0.6}}
+    case = {"environment": {"density_kg_m3": 1.225, "kinematic_viscosity_m2_s": 1.46e-5},
+            "flight": {"velocity_m_s": 0.0}, "rotor": [rotor]}
+    bemt = coaxprop.solve_case(case)["rotors"]["p"]["thrust_N"]
+    thrust = {}
+    for panels in (20, 30):
+        c = copy.deepcopy(case)
+        c["rotor"][0].update(induction="vortex_wake", vortex_panels=panels)
+        r = coaxprop.solve_case(c)["rotors"]["p"]
+        assert r["vortex_wake"]["iterations"] < 30
+        assert max(r["sections"]["alpha_deg"][:3]) > 20.0  # the root is deeply stalled
+        thrust[panels] = r["thrust_N"]
+    assert 0.88 * bemt < thrust[30] < bemt
+    assert thrust[20] == pytest.approx(thrust[30], rel=0.02)

@@ -314,3 +314,20 @@ def test_bad_vortex_wake_input_is_refused_naming_the_key(run_cli, tmp_path, extr
     p = run_cli("solve", "c.toml", cwd=tmp_path)
     assert p.returncode == 2, p.stderr
     assert p.stderr.startswith(f"error: {key}: ") and len(p.stderr.splitlines()) == 1, p.stderr
+
+
+def test_peak_vertex_is_continuous_as_a_dip_inboard_of_the_outer_peak_fills_in():
+    # an inboard maximum (1.0 at 0.4) higher than the outer one (0.95 at 0.6), a dip between them rising
+    # from 0.85 to 1.0: at 0.95 the outer maximum stops being one and the scan alone jumps to the inboard
+    # peak (by 0.2 here); the blend s = (1.0 - 0.95) / (1.0 - dip) moves the peak there continuously
+    r = np.array([0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8])
+    dips = np.linspace(0.85, 1.0, 301)
+    peaks = np.array([geometry.peak_vertex(r, np.array([0.5, 0.8, 1.0, d, 0.95, 0.6, 0.2])) for d in dips])
+    assert np.max(np.abs(np.diff(peaks[:, 0]))) < 0.01 and np.max(np.abs(np.diff(peaks[:, 1]))) < 0.01
+    assert 0.45 < peaks[0, 0] < 0.55  # s about 1/3 of the way from the outer vertex (0.59) to the inner (0.41)
+    assert peaks[-1, 0] == pytest.approx(0.45, rel=1e-9)  # the dip level with the inner peak: midway, as before
+    # where the inboard circulation is not higher than the outer maximum, the outer maximum alone
+    g = np.array([0.5, 0.8, 0.9, 0.85, 0.95, 0.6, 0.2])
+    x, y = r[3:6], g[3:6]
+    a, b, _ = np.polyfit(x - x[1], y, 2)
+    assert geometry.peak_vertex(r, g)[0] == pytest.approx(0.6 - b / (2.0 * a), rel=1e-12)
