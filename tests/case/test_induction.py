@@ -5,8 +5,8 @@ block, and the sweep's per-point path."""
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
