@@ -179,3 +179,8 @@ def test_the_apc_in_hover_with_a_stalled_root_settles_on_one_wake():
         thrust[panels] = r["thrust_N"]
     assert 0.88 * bemt < thrust[30] < bemt
     assert thrust[20] == pytest.approx(thrust[30], rel=0.02)
+    # at 4 deg the first pass's continuation from half the pitch cycled on a stalled root panel; from the
+    # first guess's circulation it converges, with more thrust than at 0 deg (the stall has not yet spread)
+    c = copy.deepcopy(case)
+    c["rotor"][0].update(induction="vortex_wake", collective_deg=4.0)
+    assert coaxprop.solve_case(c)["rotors"]["p"]["thrust_N"] > thrust[30]

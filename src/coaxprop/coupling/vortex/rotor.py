@@ -173,7 +173,10 @@ def solve_vortex_rotor(rotor: Rotor, state: FlightState = FlightState(), environ
         shape = shape_of(rotor, environment, blade, CT_wake * q, gamma, lam, numerics.far_wake_descent, free_axial=lam)
         wake = make_wake(rotor, environment, blade, shape, gamma, 0.0, 0.0, numerics)
         g = influence_on(wake, blade, rotor.rotation_sign, 0.0, [0.0])
-        solved, (el,) = solve_circulation([blade], environment, base, {(0, 0): g}, solved)
+        # the first pass from the first guess's circulation (each section's polar at the blade-element
+        # momentum inflow), not by continuation from half the pitch: a propeller's root is past stall even
+        # at half its pitch in hover, and that continuation's first step could cycle there
+        solved, (el,) = solve_circulation([blade], environment, base, {(0, 0): g}, gamma if solved is None else solved)
         thrust, torque = totals(blade, el)
         CT = thrust / q
         # the wake's parameters (CT and the circulation that shapes its far wake) against the pass's
