@@ -87,15 +87,15 @@ def test_free_wake_that_cannot_settle_raises_convergence_error():
                          free=FreeNumerics(sweeps=2))
 
 
-PAIR = """
+ROTOR = """
 [[rotor]]
-name = "a"
+name = "{name}"
 blades = 2
 radius_m = 1.0
 rpm = 1000
-rotation = "ccw"
+rotation = "{rotation}"
 collective_deg = 8
-sections = {{ r_R = [0.2, 1.0], chord_R = [0.08, 0.08], twist_deg = [0, 0] }}
+sections = {{{{ r_R = [0.2, 1.0], chord_R = [0.08, 0.08], twist_deg = [0, 0] }}}}
 [rotor.airfoil]
 cl_alpha_per_rad = 5.73
 alpha0_deg = 0.0
@@ -104,30 +104,9 @@ cl_min = -1.4
 cd0 = 0.011
 cd1_per_rad = 0.0
 cd2_per_rad2 = 1.0
-
-[[rotor]]
-name = "b"
-blades = 2
-radius_m = 1.0
-rpm = 1000
-rotation = "cw"
-collective_deg = 8
-sections = {{ r_R = [0.2, 1.0], chord_R = [0.08, 0.08], twist_deg = [0, 0] }}
-[rotor.airfoil]
-cl_alpha_per_rad = 5.73
-alpha0_deg = 0.0
-cl_max = 1.4
-cl_min = -1.4
-cd0 = 0.011
-cd1_per_rad = 0.0
-cd2_per_rad2 = 1.0
-
-[coaxial]
-upper = "a"
-lower = "b"
-spacing_m = 0.2
-{extra}
 """
+PAIR = (ROTOR.format(name="a", rotation="ccw") + ROTOR.format(name="b", rotation="cw")
+        + '\n[coaxial]\nupper = "a"\nlower = "b"\nspacing_m = 0.2\n{extra}\n')
 
 
 def pair(extra: str):

@@ -44,15 +44,21 @@ def wake_numerics(t: Table, phases: int) -> dict:
             "vortex_panels": t.integer("vortex_panels", 30, ge=4, le=200)}
 
 
+def refuse_vortex_keys(t: Table, keys: tuple, chooser: str) -> None:
+    """With `chooser` ("induction" of a rotor, "interference" of [coaxial]) at "momentum", the first
+    vortex-wake key of t given is refused, naming it."""
+    for k in keys:
+        if t.has(k):
+            raise CaseError(t.key(k), f"applies only with {chooser} = \"vortex_wake\" (got it with "
+                            f"{chooser} = \"momentum\")")
+
+
 def parse_induction(t: Table) -> VortexInduction | None:
     """The rotor's `induction` ("momentum", the default: None; "vortex_wake": its numerics). With
     momentum theory the vortex keys are refused, naming the first one given."""
     induction = t.string("induction", "momentum", choices=INDUCTIONS)
     if induction == "momentum":
-        for k in ROTOR_VORTEX_KEYS:
-            if t.has(k):
-                raise CaseError(t.key(k), "applies only with induction = \"vortex_wake\" (got it with "
-                                "induction = \"momentum\")")
+        refuse_vortex_keys(t, ROTOR_VORTEX_KEYS, "induction")
         return None
     return VortexInduction(**wake_numerics(t, VortexInduction.wake_phases),
                            wake=t.string("wake", "prescribed", choices=WAKES))

@@ -15,7 +15,7 @@ from coaxprop.case.formats.geometry_files import (
     read_rotor_file,
     resolve_geometry_path,
 )
-from coaxprop.case.induction import parse_induction, refuse_vortex_rotor, wake_numerics
+from coaxprop.case.induction import parse_induction, refuse_vortex_keys, refuse_vortex_rotor, wake_numerics
 from coaxprop.case.tables import Table, show
 from coaxprop.case.wing import parse_wing
 from coaxprop.core.blade import Blade, with_sections
@@ -467,10 +467,7 @@ def vortex_wake_options(t: Table) -> dict:
     model those keys are refused, naming the first one given."""
     interference = t.string("interference", "momentum", choices=INTERFERENCE)
     if interference == "momentum":
-        for k in VORTEX_KEYS:
-            if t.has(k):
-                raise CaseError(t.key(k), "applies only with interference = \"vortex_wake\" (got it with "
-                                "interference = \"momentum\")")
+        refuse_vortex_keys(t, VORTEX_KEYS, "interference")
         return {"interference": interference}
     index = t.number("index_angle_deg", None, ge=-360.0, le=360.0)
     return {"interference": interference, "index_angle": None if index is None else math.radians(index),

@@ -103,8 +103,7 @@ def solve_parsed(case: Case) -> CaseSolution:
             from coaxprop.coupling.vortex.coupling import solve_vortex_coaxial
             from coaxprop.coupling.vortex.skewed_pair import solve_skewed_vortex_coaxial
 
-            v = freestream_in_rotor_axes(case.flight, up.mount)
-            oblique = math.hypot(v[0], v[1]) > 1e-9 * up.omega * up.radius
+            oblique = in_plane_speed(up, case.flight) > 1e-9 * up.omega * up.radius
             pair = (solve_skewed_vortex_coaxial if oblique else solve_vortex_coaxial)(
                 up, low, options, case.flight, case.environment)
         else:
@@ -151,19 +150,26 @@ def solve_in_vortex_wake(rotor: Rotor, induction, state, environment):
 
     numerics = WakeNumerics(turns=induction.wake_turns, per_turn=induction.wake_segments_per_turn,
                             core_radius_c=induction.core_radius_c)
-    v = freestream_in_rotor_axes(state, rotor.mount)
-    oblique = math.hypot(v[0], v[1]) > 1e-9 * rotor.omega * rotor.radius
+    speed = in_plane_speed(rotor, state)
+    oblique = speed > 1e-9 * rotor.omega * rotor.radius
     if induction.wake == "free":
         from coaxprop.coupling.vortex.free_rotor import solve_free_rotor
 
         if oblique:
             raise CaseError(f"rotor.{rotor.name}.wake", "the free wake is built for hover and axial climb (got an "
-                            f"in-plane speed of {math.hypot(v[0], v[1]):.3g} m/s): give wake = \"prescribed\"")
+                            f"in-plane speed of {speed:.3g} m/s): give wake = \"prescribed\"")
         return solve_free_rotor(rotor, state, environment, numerics, panels=induction.vortex_panels)
     if oblique:
         return solve_skewed_vortex_rotor(rotor, state, environment, numerics, panels=induction.vortex_panels,
                                          phases=induction.wake_phases)
     return solve_vortex_rotor(rotor, state, environment, numerics, panels=induction.vortex_panels)
+
+
+def in_plane_speed(rotor: Rotor, state) -> float:
+    """The in-plane part of the rotor's uniform freestream [m/s]: above 1e-9 of the tip speed the vortex
+    wake is skewed (coupling/vortex/skewed.py, skewed_pair.py), else steady."""
+    v = freestream_in_rotor_axes(state, rotor.mount)
+    return math.hypot(v[0], v[1])
 
 
 def vortex_rotor_warning(name: str) -> str:
